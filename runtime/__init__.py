@@ -1,0 +1,1 @@
+"""The robot executive: belief filter, policy query and sequencer (work in progress)."""

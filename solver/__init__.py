@@ -1,0 +1,9 @@
+"""Point-based POMDP solvers over :class:`compiler.model.Model`, returning a ``Policy``.
+
+Solvers read only the IR (``compiler.model`` and ``compiler.space``); they never import the
+compiler's upper tier or the ontology.
+"""
+
+from .policy import AlphaVectorPolicy, BoundsHistory, Policy
+
+__all__ = ["AlphaVectorPolicy", "BoundsHistory", "Policy"]
