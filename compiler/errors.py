@@ -11,7 +11,7 @@ Example
 ...                     Location("scenario.yaml", 12, 5), hint="did you mean 'Kitchen'?")
 >>> print(err)
 scenario.yaml:12:5: error: unknown value 'Kitchn' for variable 'navigation' (did you mean 'Kitchen'?)
-"""
+"""  # noqa: E501
 
 from __future__ import annotations
 
