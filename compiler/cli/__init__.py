@@ -20,6 +20,7 @@ from ..errors import PomdpcError, PomdpcWarning
 COMMAND_MODULES = (
     "compiler.cli.model_commands",
     "compiler.cli.solve_commands",
+    "compiler.cli.simulate_commands",
     "compiler.cli.ontology_commands",
 )
 
