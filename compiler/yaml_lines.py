@@ -37,7 +37,8 @@ import yaml
 
 from .errors import Location, ScenarioError, did_you_mean
 
-_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+#: The pure-Python safe loader, not libyaml's: its error messages are the same everywhere.
+_SafeLoader = yaml.SafeLoader
 
 _CORE = "tag:yaml.org,2002:"
 #: Scalar tags whose value is built by the safe constructor; everything else is refused.

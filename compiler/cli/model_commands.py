@@ -1,0 +1,212 @@
+"""``pomdpc compile | info | validate | convert | explain``: commands that make and read models.
+
+Every mistake a user can make (a bad scenario, a missing file, an unknown format or name) is a
+:class:`~compiler.errors.PomdpcError`, which :func:`compiler.cli.main` prints as
+``FILE:LINE:COL: error: ...`` with exit code 2. ``validate`` exits with 1 when the model it
+read has errors. Outputs are written atomically by the writers (:mod:`compiler.atomic`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+import warnings
+from pathlib import Path
+
+from ..errors import Location, ModelFileError, PomdpcWarning, ScenarioError
+from ..io import load_model, save_model, writer_for
+from ..model import Model
+
+DEFAULT_FORMATS = "npz,pomdp"
+DEFAULT_OUTDIR = "build"
+SCENARIO_SUFFIXES = (".yaml", ".yml")
+EXIT_MODEL_ERRORS = 1
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the model commands to the ``pomdpc`` parser."""
+    _register_compile(subparsers)
+    _register_info(subparsers)
+    _register_validate(subparsers)
+    _register_convert(subparsers)
+    _register_explain(subparsers)
+
+
+# -- compile -------------------------------------------------------------------------------
+def _register_compile(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "compile",
+        help="compile a scenario YAML file to model files",
+        description="Compile SCENARIO.yaml and write OUTDIR/NAME.<suffix> for every format "
+        "(NAME is the scenario's 'name:'). Prints one summary line.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO.yaml", help="the scenario file")
+    p.add_argument(
+        "-o",
+        "--output-dir",
+        default=DEFAULT_OUTDIR,
+        metavar="OUTDIR",
+        help=f"where to write the models (default: {DEFAULT_OUTDIR}/)",
+    )
+    p.add_argument(
+        "--format",
+        default=DEFAULT_FORMATS,
+        metavar="FORMATS",
+        help=f"comma-separated output formats (default: {DEFAULT_FORMATS}); any of "
+        "npz, pomdp, pomdpx, rddl, pddl, drn",
+    )
+    p.set_defaults(handler=run_compile)
+
+
+def _compile_scenario(path: str) -> Model:
+    if Path(path).suffix.lower() not in SCENARIO_SUFFIXES:
+        raise ScenarioError(
+            "not a scenario file (expected .yaml or .yml)",
+            Location(path),
+            "to change the format of an existing model use 'pomdpc convert'",
+        )
+    from ..scenario import compile_file
+
+    return compile_file(path)
+
+
+def run_compile(args: argparse.Namespace) -> int:
+    """Handler of ``pomdpc compile``."""
+    writers = [writer_for(name.strip()) for name in args.format.split(",") if name.strip()]
+    if not writers:
+        raise ModelFileError("no output format given", None, f"e.g. --format {DEFAULT_FORMATS}")
+    start = time.perf_counter()
+    model = _compile_scenario(args.scenario)
+    seconds = time.perf_counter() - start
+    outdir = Path(args.output_dir)
+    written = []
+    for write, suffix in writers:
+        target = outdir / f"{model.name}{suffix}"
+        write(model, target)
+        written.append(str(target))
+    print(
+        f"{model.name}: |S|={model.num_states} |A|={model.num_actions} "
+        f"|O|={model.num_observations} nnz(T)={model.nnz_T} nnz(O)={model.nnz_O} "
+        f"compiled in {seconds:.3f} s -> {', '.join(written)}"
+    )
+    return 0
+
+
+# -- info ----------------------------------------------------------------------------------
+def _register_info(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "info",
+        help="print the sizes and settings of a model",
+        description="Print a model's spaces, sizes, discount and non-zeros. MODEL is a "
+        "scenario (.yaml) or any model file pomdpc reads (.npz, .pomdp, .pomdpx).",
+    )
+    p.add_argument("model", metavar="MODEL", help="scenario or model file")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(handler=run_info)
+
+
+def run_info(args: argparse.Namespace) -> int:
+    """Handler of ``pomdpc info``."""
+    model = load_model(args.model)
+    summary = model.summary()
+    if args.json:
+        print(json.dumps(summary, sort_keys=True))
+        return 0
+    print(f"model        {summary['name']}  ({args.model})")
+    for role, space in (
+        ("states", model.states),
+        ("actions", model.actions),
+        ("observations", model.observations),
+    ):
+        factors = " x ".join(
+            f"{v.name}[{v.size}]{' (observed)' if v.observed else ''}" for v in space.variables
+        )
+        print(f"{role:<12} {space.size:<8} {factors}")
+    print(f"discount     {model.discount:g}")
+    print(f"sense        {model.sense}")
+    print(f"nnz          T {model.nnz_T}, O {model.nnz_O}")
+    if model.labels:
+        print(f"labels       {', '.join(sorted(model.labels))}")
+    return 0
+
+
+# -- validate ------------------------------------------------------------------------------
+def _register_validate(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "validate",
+        help="check a model: stochastic rows, ranges, reachability",
+        description="Check MODEL (a scenario or model file) and print every error and "
+        "warning, reader warnings included. Exit code 0: no errors; 1: the model has errors; "
+        "2: the file could not be read.",
+    )
+    p.add_argument("model", metavar="MODEL", help="scenario or model file")
+    p.set_defaults(handler=run_validate)
+
+
+def run_validate(args: argparse.Namespace) -> int:
+    """Handler of ``pomdpc validate``."""
+    from .. import validate
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PomdpcWarning)
+        model = load_model(args.model)
+    for warning in caught:
+        message = warning.message
+        print(message.format() if isinstance(message, PomdpcWarning) else f"warning: {message}")
+    diagnostics = validate.check_model(model)
+    errors = [d for d in diagnostics if d.severity == "error"]
+    for diagnostic in diagnostics:
+        print(validate.format_diagnostic(diagnostic, args.model))
+    warnings_count = len(diagnostics) - len(errors) + len(caught)
+    print(f"{args.model}: {len(errors)} error(s), {warnings_count} warning(s)")
+    return EXIT_MODEL_ERRORS if errors else 0
+
+
+# -- convert -------------------------------------------------------------------------------
+def _register_convert(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "convert",
+        help="convert a model between formats (by file extension)",
+        description="Read IN and write OUT, each format chosen by its extension "
+        "(.yaml, .npz, .pomdp, .pomdpx in; .npz, .pomdp, .pomdpx, .drn, ... out).",
+    )
+    p.add_argument("source", metavar="IN", help="the model to read")
+    p.add_argument("target", metavar="OUT", help="the file to write")
+    p.set_defaults(handler=run_convert)
+
+
+def run_convert(args: argparse.Namespace) -> int:
+    """Handler of ``pomdpc convert``."""
+    model = load_model(args.source)
+    save_model(model, args.target)
+    print(
+        f"{args.source} -> {args.target}: |S|={model.num_states} |A|={model.num_actions} "
+        f"|O|={model.num_observations}"
+    )
+    return 0
+
+
+# -- explain -------------------------------------------------------------------------------
+def _register_explain(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "explain",
+        help="show which scenario ops wrote an entry of T, O or R",
+        description="Print the final value(s) of a model entry and every op that "
+        "contributed, with its scenario FILE:LINE (and, for ops from rules, the rule, "
+        "instance and ancestor that supplied it). Forms: "
+        "T ACTION FROM_STATE [TO_STATE] | O ACTION END_STATE [OBSERVATION] | R STATE ACTION. "
+        "Without the last name, the whole row is shown.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO.yaml", help="the scenario file")
+    p.add_argument("table", choices=("T", "O", "R"), help="which table")
+    p.add_argument("names", nargs="+", metavar="NAME", help="action and state names")
+    p.set_defaults(handler=run_explain)
+
+
+def run_explain(args: argparse.Namespace) -> int:
+    """Handler of ``pomdpc explain``."""
+    from ..scenario_explain import explain_entry
+
+    print(explain_entry(args.scenario, args.table, args.names))
+    return 0

@@ -1,0 +1,1 @@
+# error: 1:1: the file is empty
