@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .lower_call import OpCall, apply_effect, parse_effect, rowwise_product, variable_matrix
+from .lower_table import union_keys
 
 Function = Callable[[OpCall], np.ndarray]
 
@@ -202,7 +203,7 @@ def _replace_rows(call: OpCall, keys: np.ndarray, values: np.ndarray) -> np.ndar
     old = store.keys[found]
     store.delete(found)
     store.add_entries(keys, values)
-    return np.union1d(old, keys)
+    return union_keys(old, keys)
 
 
 def op_frame(call: OpCall) -> np.ndarray:
@@ -373,7 +374,7 @@ def op_effect(call: OpCall) -> np.ndarray:
     moved = store.key(rows, apply_effect(space, cols, parts))
     store.values[found] *= 1.0 - p
     store.add_entries(moved, p * values)
-    return np.union1d(keys, moved)
+    return union_keys(keys, moved)
 
 
 def op_gaussian(call: OpCall) -> np.ndarray:
@@ -434,7 +435,7 @@ def op_gaussian(call: OpCall) -> np.ndarray:
     keep = new_values > 0
     store.delete(found)
     store.add_entries(new_keys[keep], new_values[keep])
-    return np.union1d(keys, new_keys[keep])
+    return union_keys(keys, new_keys[keep])
 
 
 def _column_variable(call: OpCall, space, name) -> int:  # noqa: ANN001
@@ -478,7 +479,7 @@ def op_interpolate(call: OpCall) -> np.ndarray:
         np.concatenate([my_keys, their_keys]),
         np.concatenate([(1.0 - w) * my_values, w * their_values]),
     )
-    return np.union1d(my_keys, their_keys)
+    return union_keys(my_keys, their_keys)
 
 
 def _entry_params(*extra: str) -> frozenset[str]:

@@ -57,14 +57,37 @@ def ragged_arange(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
 def sum_duplicates(keys: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Sort ``keys`` and add up the values of equal keys.
 
+    A stable sort is used because the key arrays built by the lower tier are
+    concatenations of a few sorted runs, which timsort merges in linear time.
+
     Examples
     --------
     >>> k, v = sum_duplicates(np.array([3, 1, 3]), np.array([1.0, 2.0, 4.0]))
     >>> k.tolist(), v.tolist()
     ([1, 3], [2.0, 5.0])
     """
-    unique, inverse = np.unique(keys, return_inverse=True)
-    return unique.astype(np.int64), np.bincount(inverse, weights=values, minlength=unique.size)
+    keys = np.asarray(keys, dtype=np.int64)
+    values = np.asarray(values, dtype=np.float64)
+    if keys.size == 0:
+        return keys, values
+    order = np.argsort(keys, kind="stable")
+    keys, values = keys[order], values[order]
+    starts = np.flatnonzero(np.concatenate(([True], keys[1:] != keys[:-1])))
+    return keys[starts], np.add.reduceat(values, starts)
+
+
+def union_keys(*arrays: np.ndarray) -> np.ndarray:
+    """Sorted distinct union of key arrays (each usually sorted already).
+
+    Examples
+    --------
+    >>> union_keys(np.array([1, 4]), np.array([4, 2])).tolist()
+    [1, 2, 4]
+    """
+    merged = np.sort(np.concatenate([np.asarray(a, dtype=np.int64) for a in arrays]), kind="stable")
+    if merged.size == 0:
+        return merged
+    return merged[np.concatenate(([True], merged[1:] != merged[:-1]))]
 
 
 class SparseTable:
