@@ -1,0 +1,33 @@
+# Manipulation blocks and objects. Grasping itself is a sequenced program behind one symbolic
+# action (seed 002 V); only its outcome enters the POMDP.
+
+Fetch0:
+  class: Fetch
+  source: "assumption: fetching a cup costs 3 (time); 10% of the drives back stop in the corridor"
+  parameters:
+    action: fetch_cup
+    condition: {dialog: WishCup}
+    cost: 3.0
+    glitchProbability: 0.1
+    glitchRegion: Corridor
+
+Deliver0:
+  class: Deliver
+  source: "assumption: +20 for a correct delivery, -20 for a wrong one (mission goal, seed 002 IV.E)"
+  parameters:
+    action: deliver_left
+    goal: DestLeft
+    wrong: [DestRight]
+    reward: 20.0
+    penalty: 20.0
+    cost: 1.0
+
+Deliver1:
+  inherits: Deliver0
+  comment: The same delivery to the other destination.
+  parameters: {action: deliver_right, goal: DestRight, wrong: [DestLeft]}
+
+Cup0:
+  class: Cup
+  source: "assumption: 95% of grasps succeed (the sequencer retries internally)"
+  parameters: {storedAt: Kitchen, graspProbability: 0.95}

@@ -1,0 +1,43 @@
+# Perception blocks: observation models from similarity metrics (seed 002 IV.C).
+
+Localisation0:
+  class: Localisation
+  source: "assumption: laser localisation reports the true region 95% of the time"
+  parameters: {accuracy: 0.95}
+
+SpeechRecognition0:
+  class: SpeechRecognition
+  comment: Sphinx-4 style recogniser with an experimentally acquired confusion table.
+  source: "seed 002 IV.C (experimentally acquired metrics); the counts in data/waiter_speech_confusion.yaml are assumptions"
+  parameters:
+    utterances:
+      NoDialog: ""
+      Greeted: hello robot
+      WishCup: bring me a cup please
+      DestLeft: to the left table please
+      DestRight: to the right table please
+    confusionTable: data/waiter_speech_confusion.yaml
+    actions: [greet, call_out, ask_wish, ask_destination, ask_again, farewell]
+
+SpeechRecognition1:
+  inherits: SpeechRecognition0
+  comment: The same utterances, metric from phonetic distance (no confusion table measured).
+  source: "seed 002 IV.C and [17]: phonetic distance correlates with word confusion; sharpness 4 assumed"
+  parameters: {confusionTable: ""}
+
+ActivityRecognition0:
+  class: ActivityRecognition
+  comment: VooDoo body tracking + SVM activity classification.
+  source: "seed 002 IV.C metric form; feature sets and margins are assumptions"
+  parameters:
+    features:
+      Absent: []
+      Passing: [upright, walking]
+      Facing: [upright, still, torso_to_robot]
+      PointLeft: [upright, still, torso_to_robot, arm_raised, arm_left]
+      PointRight: [upright, still, torso_to_robot, arm_raised, arm_right]
+    margins:
+      PointLeft: {PointRight: 0.3, Facing: 1.0}
+      PointRight: {Facing: 1.0}
+      Passing: {Facing: 1.0}
+    alpha: 1.0
