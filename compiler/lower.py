@@ -223,8 +223,11 @@ class _Engine:
         _check_op(op, index)
         action_ids = self._select(self.actions, op.actions, op, index, "actions")
         rows = self._select(self.states, op.rows, op, index, "rows")
+        selected, subset = rows.size, None
         if self.row_filter is not None:
-            rows = np.intersect1d(rows, self.row_filter, assume_unique=True)
+            rows, subset, _ = np.intersect1d(
+                rows, self.row_filter, assume_unique=True, return_indices=True
+            )
         written = 0
         for a in action_ids.tolist():
             call = OpCall(
@@ -238,6 +241,8 @@ class _Engine:
                 observations=self.observations,
                 action_space=self.actions,
                 other_table=lambda b, name=op.table: self.table(name, b),
+                row_subset=subset,
+                op_rows=selected,
             )
             keys = FUNCTIONS[op.function].apply(call)
             written += int(np.asarray(keys).size)

@@ -61,6 +61,10 @@ class OpCall:
         The model's action space.
     other_table : callable
         ``other_table(action_index)`` returns the same table of another action.
+    row_subset : numpy.ndarray or None
+        When only some selected rows are computed (tracing replays one row), the
+        positions of ``rows`` within the op's full row selection; ``values`` blocks given
+        for the full selection are cut down to them.
     """
 
     op: Op
@@ -73,6 +77,8 @@ class OpCall:
     observations: FactoredSpace
     action_space: FactoredSpace
     other_table: Callable[[int], SparseTable]
+    row_subset: np.ndarray | None = None
+    op_rows: int = 0
 
     # -- errors ----------------------------------------------------------------------
     def fail(self, message: str, hint: str | None = None) -> NoReturn:
@@ -160,13 +166,15 @@ class OpCall:
             self.fail("parameter 'values' must be a (nested) list of numbers")
         if not np.all(np.isfinite(array)):
             self.fail("parameter 'values' contains a non-finite number")
+        full = shape if self.row_subset is None else (self.op_rows,) + shape[1:]
         try:
-            return np.broadcast_to(array, shape)
+            block = np.broadcast_to(array, full)
         except ValueError:
             self.fail(
                 f"parameter 'values' has shape {array.shape} but the selection has "
-                f"shape {shape} (rows x cols)"
+                f"shape {full} (rows x cols)"
             )
+        return block if self.row_subset is None else block[self.row_subset]
 
     def other_action(self, name: str) -> int:
         """Index of the action named by parameter ``name``."""
