@@ -21,6 +21,9 @@ from ..model import Model
 DEFAULT_FORMATS = "npz,pomdp"
 DEFAULT_OUTDIR = "build"
 SCENARIO_SUFFIXES = (".yaml", ".yml")
+#: Hand-written formats whose rows are printed with few digits: checked at validate's
+#: Cassandra tolerance instead of the tight one for compiled models.
+FOREIGN_SUFFIXES = (".pomdp", ".pomdpx")
 EXIT_MODEL_ERRORS = 1
 
 
@@ -154,12 +157,14 @@ def run_validate(args: argparse.Namespace) -> int:
     for warning in caught:
         message = warning.message
         print(message.format() if isinstance(message, PomdpcWarning) else f"warning: {message}")
-    diagnostics = validate.check_model(model)
-    errors = [d for d in diagnostics if d.severity == "error"]
-    for diagnostic in diagnostics:
-        print(validate.format_diagnostic(diagnostic, args.model))
-    warnings_count = len(diagnostics) - len(errors) + len(caught)
-    print(f"{args.model}: {len(errors)} error(s), {warnings_count} warning(s)")
+    foreign = Path(args.model).suffix.lower() in FOREIGN_SUFFIXES
+    atol = validate.CASSANDRA_ATOL if foreign else validate.DEFAULT_ATOL
+    diagnostics = validate.check_model(model, atol)
+    if diagnostics:
+        print(validate.format_diagnostics(diagnostics, args.model))
+    errors = validate.errors(diagnostics)
+    warning_count = len(diagnostics) - len(errors) + len(caught)
+    print(f"{args.model}: {len(errors)} error(s), {warning_count} warning(s)")
     return EXIT_MODEL_ERRORS if errors else 0
 
 
