@@ -1,0 +1,324 @@
+"""Heuristic search in belief space with two bounds: the engine under HSVI and SARSOP.
+
+:class:`BoundSearch` owns the lower bound (an :class:`~solver.alpha_set.AlphaSet` started from
+the blind policies), the upper bound (a :class:`~solver.sawtooth.SawtoothBound` started from
+the fast-informed bound) and the :class:`~solver.belief_tree.BeliefTree`. It provides the two
+backups at a node (solvers.md §2) and the anytime loop; subclasses decide where trials go
+(:meth:`BoundSearch.trial`).
+
+Backups are incremental: an edge's lower bound is refreshed by scanning only the alpha
+vectors added since the node was last backed up, and its upper bound only the newer
+belief-value pairs. Only one alpha is built per lower-bound backup, for the best action.
+
+Examples
+--------
+>>> from solver.testing_models import tiger
+>>> search = BoundSearch(tiger())
+>>> search.lower_root() <= 19.3711 <= search.upper_root()
+True
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+
+from compiler.model import Model
+
+from .alpha_set import AlphaSet
+from .belief_tree import BeliefTree
+from .bounds import blind_lower_bound, fast_informed_bound
+from .kernels import SolverModel
+from .policy import AlphaVectorPolicy, BoundsHistory
+from .progress import ProgressCallback, ProgressEvent
+from .sawtooth import SawtoothBound
+
+#: An alpha vector is kept only if it raises the node's bound by more than this.
+IMPROVEMENT = 1e-12
+#: Pruning may use at most this share of the elapsed time.
+PRUNING_SHARE = 0.1
+
+
+def _grown(size: int, last: int) -> bool:
+    """SARSOP's trigger: a pool is pruned once it exceeds ``max(last + 10, 1.1 last)``."""
+    return size > max(last + 10, 1.1 * last)
+
+
+class Timer:
+    """Wall-clock shares of the solver phases (for ``policy.info``)."""
+
+    def __init__(self) -> None:
+        self.shares: dict[str, float] = {}
+
+    def add(self, phase: str, seconds: float) -> None:
+        """Add ``seconds`` to ``phase``."""
+        self.shares[phase] = self.shares.get(phase, 0.0) + seconds
+
+
+class BoundSearch:
+    """Bounds, belief tree, backups and the anytime loop.
+
+    Parameters
+    ----------
+    model : Model
+    seed : int
+        Seed of the solver's random generator (tie breaking, sampling).
+    progress : callable, optional
+        Receives a :class:`~solver.progress.ProgressEvent` after each trial.
+    """
+
+    method = "search"
+
+    def __init__(self, model: Model, *, seed: int = 0, progress: ProgressCallback | None = None):
+        started = time.perf_counter()
+        self.model = model
+        self.sm = SolverModel(model)
+        self.rng = np.random.default_rng(seed)
+        self.progress = progress
+        self.timer = Timer()
+        self.gamma = AlphaSet(self.sm.num_states)
+        for action, alpha in enumerate(blind_lower_bound(self.sm)):
+            self.gamma.add(alpha, action)
+        self.fib = fast_informed_bound(self.sm)
+        self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib)
+        self.tree = BeliefTree(self.sm)
+        self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
+        self.backups = 0
+        self.trials = 0
+        self._pairs_after_prune = 0
+        self._alphas_after_prune = len(self.gamma)
+        self.history = BoundsHistory()
+        self.timer.add("initial bounds", time.perf_counter() - started)
+        self._clock_start = time.perf_counter()
+        self.backup(self.root)
+
+    # -- bounds at nodes ------------------------------------------------------------
+    def lower_root(self) -> float:
+        """Lower bound at the initial belief."""
+        return float(self.tree.lower.view()[self.root])
+
+    def upper_root(self) -> float:
+        """Upper bound at the initial belief."""
+        return float(self.tree.upper.view()[self.root])
+
+    def refresh_lower(self, node: int) -> None:
+        """Bring the node's lower bound and best alpha up to date with the alpha set."""
+        tree, gamma = self.tree, self.gamma
+        if tree.lower_epoch.view()[node] != gamma.epoch:
+            tree.lower_epoch.view()[node] = gamma.epoch
+            tree.lower_stamp.view()[node] = 0
+            tree.lower.view()[node] = -np.inf
+            tree.best_alpha.view()[node] = -1
+            if tree.is_expanded(node):
+                edges = tree.edges(node)
+                tree.edge_lower.view()[edges] = -np.inf
+        start = int(tree.lower_stamp.view()[node])
+        if start >= len(gamma):
+            return
+        idx, vals = tree.belief(node)
+        value, best = gamma.best(idx, vals[:, None], start)
+        if value[0] > tree.lower.view()[node]:
+            tree.lower.view()[node] = value[0]
+            tree.best_alpha.view()[node] = best[0]
+
+    def backup_lower(self, node: int) -> None:
+        """Refresh the edges' lower bounds, then add the best action's alpha if it helps."""
+        started = time.perf_counter()
+        tree, gamma, sm = self.tree, self.gamma, self.sm
+        succ = tree.expand(node)
+        self.refresh_lower(node)
+        edges = tree.edges(node)
+        start = int(tree.lower_stamp.view()[node])
+        edge_lower = tree.edge_lower.view()[edges]
+        edge_best = tree.edge_best.view()[edges]
+        value, best = gamma.best(succ.support, succ.joint, start)
+        better = value > edge_lower
+        edge_lower[better] = value[better]
+        edge_best[better] = best[better]
+        tree.lower_stamp.view()[node] = len(gamma)
+        actions = tree.edge_action.view()[edges]
+        q_lower = succ.rewards + sm.discount * np.bincount(
+            actions, edge_lower, minlength=sm.num_actions
+        )
+        action = int(np.argmax(q_lower))
+        if q_lower[action] > tree.lower.view()[node] + IMPROVEMENT:
+            chosen = np.full(sm.num_observations, tree.best_alpha.view()[node], dtype=np.int64)
+            mine = actions == action
+            chosen[tree.edge_observation.view()[edges][mine]] = edge_best[mine]
+            alpha = sm.backup_alpha(action, gamma.vectors_t.view(), chosen)
+            idx, vals = tree.belief(node)
+            new_value = float(alpha[idx] @ vals)
+            if new_value > tree.lower.view()[node] + IMPROVEMENT:
+                position = gamma.add(alpha, action)
+                tree.lower.view()[node] = new_value
+                tree.best_alpha.view()[node] = position
+        self.timer.add("lower backup", time.perf_counter() - started)
+
+    def backup_upper(self, node: int) -> None:
+        """Refresh the edges' upper bounds with new pairs; store ``(b, U(b))`` if it improved."""
+        started = time.perf_counter()
+        tree, sm = self.tree, self.sm
+        succ = tree.expand(node)
+        edges = tree.edges(node)
+        since = int(tree.upper_stamp.view()[node])
+        previous = tree.edge_upper.view()[edges] if since > 0 else None
+        values, stamp = self.upper.evaluate(succ.support, succ.joint, since, previous)
+        tree.edge_upper.view()[edges] = values
+        tree.upper_stamp.view()[node] = stamp
+        q_upper = succ.rewards + sm.discount * np.bincount(
+            tree.edge_action.view()[edges], values, minlength=sm.num_actions
+        )
+        action = int(np.argmax(q_upper))
+        tree.upper_action.view()[node] = action
+        if q_upper[action] < tree.upper.view()[node] - IMPROVEMENT:
+            tree.upper.view()[node] = q_upper[action]
+            idx, vals = tree.belief(node)
+            tree.pair.view()[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
+        self.timer.add("upper backup", time.perf_counter() - started)
+
+    def backup(self, node: int) -> None:
+        """Both backups at ``node`` (expanding it on first visit)."""
+        if not self.tree.is_expanded(node):
+            started = time.perf_counter()
+            self.tree.expand(node)
+            self.timer.add("expansion", time.perf_counter() - started)
+        self.backup_lower(node)
+        self.backup_upper(node)
+        self.tree.visits.view()[node] += 1
+        self.backups += 1
+
+    # -- edge quantities used by trials -----------------------------------------------
+    def action_edges(self, node: int, action: int) -> np.ndarray:
+        """Global indices of the node's edges under ``action``."""
+        edges = self.tree.edges(node)
+        mine = np.flatnonzero(self.tree.edge_action.view()[edges] == action)
+        return mine + edges.start
+
+    def q_values(self, node: int, action: int) -> tuple[float, float]:
+        """``(Q_L, Q_U)`` of ``action`` at ``node`` from the cached edges."""
+        tree = self.tree
+        edges = self.action_edges(node, action)
+        reward = float(tree.successors(node).rewards[action])
+        gamma = self.sm.discount
+        q_low = reward + gamma * float(tree.edge_lower.view()[edges].sum())
+        q_high = reward + gamma * float(tree.edge_upper.view()[edges].sum())
+        return q_low, q_high
+
+    # -- the anytime loop -----------------------------------------------------------
+    def trial(self) -> None:  # pragma: no cover - abstract
+        """One exploration from the root; backs up what it visits."""
+        raise NotImplementedError
+
+    def live_nodes(self) -> np.ndarray:
+        """Nodes whose best alpha vectors pruning must keep: every backed-up node."""
+        return np.flatnonzero(self.tree.visits.view() > 0)
+
+    def maintain(self) -> None:
+        """Prune the pair and alpha pools when they grew (within a time share)."""
+        started = time.perf_counter()
+        if self.timer.shares.get("pruning", 0.0) > PRUNING_SHARE * self.elapsed():
+            return
+        if _grown(len(self.upper), self._pairs_after_prune):
+            self.prune_pairs()
+            self._pairs_after_prune = len(self.upper)
+        if _grown(len(self.gamma), self._alphas_after_prune):
+            self.prune_alphas()
+            self._alphas_after_prune = len(self.gamma)
+        self.timer.add("pruning", time.perf_counter() - started)
+
+    def prune_pairs(self) -> int:
+        """Drop pairs superseded by a newer pair of the same node (same belief, lower value)."""
+        owners = self.upper.owner.view()
+        newest = self.tree.pair.view()[owners] == self.upper.ids.view()
+        return self.upper.keep(newest | (owners < 0))
+
+    def prune_alphas(self) -> int:
+        """Keep only alpha vectors that are the best at some live node."""
+        live = self.live_nodes()
+        for node in live:
+            self.refresh_lower(int(node))
+        best = self.tree.best_alpha.view()[live]
+        keep = np.zeros(len(self.gamma), dtype=bool)
+        keep[best[best >= 0]] = True
+        return self.gamma.keep(keep)
+
+    def elapsed(self) -> float:
+        """Seconds since the search started (after the initial bounds)."""
+        return time.perf_counter() - self._clock_start
+
+    def record(self) -> None:
+        """Append the root bounds to the history and report progress."""
+        seconds = self.elapsed()
+        self.history.record(seconds, self.lower_root(), self.upper_root())
+        if self.progress is not None:
+            self.progress(
+                ProgressEvent(
+                    seconds,
+                    self.lower_root(),
+                    self.upper_root(),
+                    alphas=len(self.gamma),
+                    beliefs=len(self.tree),
+                    trials=self.trials,
+                    backups=self.backups,
+                )
+            )
+
+    def run(self, *, timeout: float, target_gap: float) -> AlphaVectorPolicy:
+        """Run trials until the root gap is below ``target_gap`` or ``timeout`` seconds pass.
+
+        Ctrl-C (KeyboardInterrupt) stops the run and returns the best policy so far.
+        """
+        self.deadline = self._clock_start + timeout
+        self.record()
+        interrupted = False
+        try:
+            while (
+                self.upper_root() - self.lower_root() > target_gap
+                and time.perf_counter() < self.deadline
+            ):
+                self.trial()
+                self.trials += 1
+                self.maintain()
+                self.record()
+        except KeyboardInterrupt:
+            interrupted = True
+            self.record()
+        return self.policy(interrupted=interrupted)
+
+    def out_of_time(self) -> bool:
+        """True once the deadline of :meth:`run` has passed."""
+        return time.perf_counter() >= getattr(self, "deadline", float("inf"))
+
+    def stats(self) -> dict[str, Any]:
+        """JSON-ready statistics of the run."""
+        total = max(self.elapsed(), 1e-12)
+        nnz = np.diff(self.tree.ptr.view())
+        return {
+            "backups": self.backups,
+            "trials": self.trials,
+            "alphas": len(self.gamma),
+            "pairs": len(self.upper),
+            "beliefs": len(self.tree),
+            "seconds": total,
+            "backups_per_second": self.backups / total,
+            "mean_belief_nnz": float(nnz.mean()) if nnz.size else 0.0,
+            "alpha_entries_scanned_per_backup": self.gamma.entries_scanned / max(self.backups, 1),
+            "pair_entries_scanned_per_backup": self.upper.entries_scanned / max(self.backups, 1),
+            "time_shares": {k: v / total for k, v in sorted(self.timer.shares.items())},
+        }
+
+    def policy(self, *, interrupted: bool = False) -> AlphaVectorPolicy:
+        """The current lower bound as a policy, with bounds, history and statistics."""
+        info = self.stats()
+        info["interrupted"] = interrupted
+        return AlphaVectorPolicy(
+            vectors=self.gamma.vectors(),
+            actions=self.gamma.actions.view().copy(),
+            lower=self.lower_root(),
+            upper=self.upper_root(),
+            history=self.history,
+            method=self.method,
+            info=info,
+        )
