@@ -264,8 +264,9 @@ def variable_matrix(
 ) -> sp.csr_matrix:
     """Read a ``|rows| x |cols|`` non-negative matrix given per variable value.
 
-    Accepted forms: ``"identity"``, ``"uniform"``, ``{"gaussian": sigma}`` (over value
-    indices, ``exp(-(i-j)^2 / 2 sigma^2)``), a nested list, or
+    Accepted forms: ``"identity"``, ``"uniform"``, ``{"gaussian": sigma, "cutoff": c}``
+    (over value indices, ``exp(-(i-j)^2 / 2 sigma^2)``, zero beyond ``c`` sigmas, default 3;
+    a row whose window holds no value index is all zero), a nested list, or
     ``{row_value: {col_value: x}}`` / ``{row_value: [x, ...]}`` (missing entries are 0).
     ``"uniform"`` and ``gaussian`` rows are normalised when ``normalize_kernels``.
     """
@@ -278,16 +279,20 @@ def variable_matrix(
         if spec == "uniform":
             return sp.csr_matrix(np.full(shape, 1.0 / cols.size if normalize_kernels else 1.0))
         fail(f"{what}: unknown matrix '{spec}'", did_you_mean(spec, ["identity", "uniform"]))
-    if isinstance(spec, Mapping) and set(spec) == {"gaussian"}:
-        try:
-            sigma = float(spec["gaussian"])
-        except (TypeError, ValueError):
-            sigma = float("nan")
-        if not np.isfinite(sigma) or sigma <= 0:
-            fail(f"{what}: gaussian sigma must be a positive number, not {spec['gaussian']!r}")
+    if isinstance(spec, Mapping) and "gaussian" in spec:
+        unknown = set(spec) - {"gaussian", "cutoff"}
+        if unknown:
+            fail(
+                f"{what}: unknown key '{sorted(unknown)[0]}' in a gaussian matrix",
+                "expected {gaussian: SIGMA, cutoff: SIGMAS}",
+            )
+        sigma = _finite(spec["gaussian"], fail, what)
+        cutoff = _finite(spec.get("cutoff", 3.0), fail, what)
+        if sigma <= 0 or cutoff <= 0:
+            fail(f"{what}: gaussian sigma and cutoff must be positive")
         i, j = np.meshgrid(np.arange(rows.size), np.arange(cols.size), indexing="ij")
         dense = np.exp(-((i - j) ** 2) / (2.0 * sigma**2))
-        dense[dense < 1e-12] = 0.0
+        dense[np.abs(i - j) > cutoff * sigma] = 0.0
         if normalize_kernels:
             dense /= dense.sum(axis=1, keepdims=True)
         return sp.csr_matrix(dense)

@@ -248,8 +248,8 @@ def op_product(call: OpCall) -> np.ndarray:
     """
     if call.table != "T":
         call.fail("product applies to T only")
-    spec = call.params.get("factors")
-    if not isinstance(spec, Mapping) or not spec:
+    spec = call.params.get("factors", {})
+    if not isinstance(spec, Mapping):
         call.fail("parameter 'factors' must map variables to transition tables")
     for name in spec:
         call.select(call.states, {str(name): "*"}, "factors")  # unknown variable -> hint
@@ -293,8 +293,8 @@ def op_similarity(call: OpCall) -> np.ndarray:
     """
     if call.table != "O":
         call.fail("similarity builds observation models: use it on table O")
-    spec = call.params.get("metrics")
-    if not isinstance(spec, Mapping) or not spec:
+    spec = call.params.get("metrics", {})
+    if not isinstance(spec, Mapping):
         call.fail("parameter 'metrics' must map observation variables to similarity metrics")
     for name in spec:
         call.select(call.observations, {str(name): "*"}, "metrics")
@@ -412,10 +412,10 @@ def op_gaussian(call: OpCall) -> np.ndarray:
     keys, values = store.keys[found].copy(), store.values[found].copy()
     rows, cols = store.split(keys)
     digit = (cols // stride) % size
-    half = int(np.ceil(cutoff * sigma + abs(shift)))
-    offsets = np.arange(-half, half + 1)
+    # the window is centred on the mean (shift), cutoff sigmas either side
+    offsets = np.arange(np.floor(shift - cutoff * sigma), np.ceil(shift + cutoff * sigma) + 1)
     kernel = np.exp(-((offsets - shift) ** 2) / (2.0 * sigma**2))
-    target = digit[:, None] + offsets[None, :]
+    target = digit[:, None] + offsets.astype(np.int64)[None, :]
     weights = np.broadcast_to(kernel, target.shape).copy()
     if boundary == "renormalize":
         weights[(target < 0) | (target >= size)] = 0.0

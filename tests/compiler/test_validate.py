@@ -1,0 +1,157 @@
+"""compiler.validate: every check fires on a model broken in exactly that way."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from compiler.errors import Location, ValidationError
+from compiler.lower import Op, compile_ops
+from compiler.model import Model
+from compiler.space import FactoredSpace, Variable
+from compiler.validate import (
+    CASSANDRA_ATOL,
+    check_model,
+    format_diagnostics,
+    reachable_states,
+    validate_model,
+)
+
+S = FactoredSpace.flat(["home", "away", "lost"])
+A = FactoredSpace.flat(["stay", "go"], "action")
+Z = FactoredSpace.flat(["quiet", "noisy"], "observation")
+
+
+def model(T=None, O=None, R=None, b0=(1.0, 0.0, 0.0), discount=0.95):
+    cycle = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+    T = T if T is not None else [np.eye(3), cycle]
+    O = O if O is not None else [np.full((3, 2), 0.5)] * 2
+    R = R if R is not None else np.zeros((3, 2))
+    return Model(S, A, Z, T, O, R, np.array(b0), discount)
+
+
+def messages(m, severity=None, **options):
+    return [
+        d.message for d in check_model(m, **options) if severity is None or d.severity == severity
+    ]
+
+
+def test_a_good_model_has_no_findings():
+    assert check_model(model()) == []
+    assert validate_model(model()) == []
+
+
+def test_non_stochastic_rows_name_action_and_state():
+    T = [np.eye(3), np.array([[0.0, 0.9, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]])]
+    found = messages(model(T=T), "error")
+    assert "T row of state 'home' under action 'go' sums to 0.9, not 1" in found
+    assert "T row of state 'lost' under action 'go' sums to 0, not 1" in found
+
+
+def test_observation_rows_negative_and_non_finite_entries():
+    O = [np.array([[0.5, 0.5], [1.2, -0.2], [0.5, 0.5]]), np.full((3, 2), 0.5)]
+    found = messages(model(O=O), "error")
+    assert "O entry of state 'away', observation 'noisy' under action 'stay' is -0.2" in found
+    T = [np.eye(3), np.array([[np.nan, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])]
+    assert any("is nan" in text for text in messages(model(T=T), "error"))
+
+
+def test_rewards_belief_and_discount():
+    R = np.zeros((3, 2))
+    R[1, 0] = np.inf
+    assert messages(model(R=R), "error") == ["reward of state 'away' under action 'stay' is inf"]
+    assert messages(model(b0=(0.5, 0.4, 0.0)), "error") == ["the initial belief sums to 0.9, not 1"]
+    assert messages(model(b0=(1.5, -0.5, 0.0)), "error") == [
+        "the initial belief of state 'away' is -0.5"
+    ]
+    assert messages(model(discount=1.5), "error") == ["discount 1.5 is outside (0, 1]"]
+    assert messages(model(discount=1.0), "warning") == [
+        "discount is 1 (undiscounted); point-based solvers need a discount below 1"
+    ]
+
+
+def test_tolerance_is_a_parameter():
+    T = [np.eye(3), np.array([[0.0, 1.000004, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])]
+    assert messages(model(T=T), "error")
+    assert not messages(model(T=T), "error", atol=CASSANDRA_ATOL)
+
+
+def test_unreachable_states_and_never_emitted_observations_are_warnings():
+    T = [np.eye(3), np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])]
+    O = [np.array([[1.0, 0.0], [1.0, 0.0], [0.0, 1.0]])] * 2
+    found = check_model(model(T=T, O=O))
+    assert [d.severity for d in found] == ["warning", "warning"]
+    assert [d.message for d in found] == [
+        "state 'lost' is unreachable from the initial belief (1 of 3 states)",
+        "observation 'noisy' never emitted from a reachable state under any action",
+    ]
+    assert reachable_states(model(T=T, O=O)).tolist() == [True, True, False]
+
+
+def test_reachability_on_a_long_chain_is_exact_and_vectorised():
+    n = 20_000
+    chain = sp.diags([np.ones(n - 1)], [1], shape=(n, n), format="csr")
+    chain[n - 1, n - 1] = 1.0  # absorbing end
+    space = FactoredSpace.numbered(n, "s")
+    b0 = np.zeros(n)
+    b0[n // 2] = 1.0
+    m = Model(
+        space,
+        FactoredSpace.flat(["next"], "action"),
+        FactoredSpace.flat(["o"], "z"),
+        [chain],
+        [sp.csr_matrix(np.ones((n, 1)))],
+        np.zeros((n, 1)),
+        b0,
+        0.9,
+    )
+    reachable = reachable_states(m)
+    assert reachable.sum() == n - n // 2 and not reachable[: n // 2].any()
+
+
+def test_bad_rows_of_a_compiled_model_name_the_ops_and_are_located_at_the_last_one():
+    states = FactoredSpace(
+        [Variable("nav", ("R1", "R2")), Variable("human", ("Facing", "Greeted"))]
+    )
+    actions = FactoredSpace.flat(["greet"], "action")
+    ops = [
+        Op(
+            "set",
+            "T",
+            rows={"human": "Facing"},
+            params={"effect": {"human": "Greeted"}, "value": 0.8},
+            source=Location("w.yaml", 5, 3),
+        ),
+        Op("set", "O", params={"value": 1.0}, source=Location("w.yaml", 9, 3)),
+    ]
+    m = compile_ops(states, actions, FactoredSpace.flat(["o"], "z"), ops, b0="*", discount=0.9)
+    found = check_model(m)
+    assert [d.state for d in found] == ["R1|Facing", "R2|Facing"]
+    assert found[0].location == Location("w.yaml", 5, 3)
+    assert found[0].ops == ("w.yaml:5:3 op #0 (set T)",)
+    text = format_diagnostics(found, "w.yaml")
+    assert text.splitlines()[0] == (
+        "w.yaml:5:3: error: T row of state 'R1|Facing' under action 'greet' sums to 1.8, "
+        "not 1 (written by w.yaml:5:3 op #0 (set T))"
+    )
+    with pytest.raises(ValidationError) as info:
+        validate_model(m)
+    assert str(info.value).startswith("w.yaml:5:3: error: T row of state 'R1|Facing'")
+    assert "(and 1 more errors)" in str(info.value)
+
+
+def test_reports_are_capped_and_counted():
+    n = 30
+    space = FactoredSpace.numbered(n, "s")
+    m = Model(
+        space,
+        FactoredSpace.flat(["a"], "action"),
+        FactoredSpace.flat(["o"], "z"),
+        [sp.csr_matrix((n, n))],
+        [np.ones((n, 1))],
+        np.zeros((n, 1)),
+        np.full(n, 1 / n),
+        0.9,
+    )
+    found = messages(m, "error", max_reports=5)
+    assert len(found) == 6
+    assert found[-1] == "... and 25 more T rows of 'a' not summing to 1"
