@@ -48,7 +48,7 @@ import scipy.sparse as sp
 from ..atomic import atomic_text
 from ..model import Model
 from .lexical import DRN_NAMES
-from .preflight import require_well_formed
+from .preflight import normalised
 
 START_ACTION = "start"
 REWARD_MODEL = "cost"
@@ -171,7 +171,7 @@ def to_drn(model: Model) -> str:
     compiler.errors.ValidationError
         If a row of T or O is not a distribution.
     """
-    require_well_formed(model, "drn")
+    model = normalised(model, "drn")
     layout = product_layout(model)
     actions = DRN_NAMES.unique(model.actions.names(), {START_ACTION})
     taken = {"init"}

@@ -22,8 +22,10 @@ Classical PDDL has neither noise nor partial observability, so what is written i
 * **Initial state**: the most likely state of ``b0`` (ties to the lower index).
 * **Goal**: the states of a label (``goal=`` names it; by default the label ``goal`` if the
   model has one, else its only label). A model without labels gets the states with maximal
-  reward ``max_a R(s, a)`` as goal. A goal that is a product of per-variable value sets is a
-  conjunction; otherwise a disjunction of states (``:disjunctive-preconditions``).
+  reward ``max_a R(s, a)`` as goal. A goal that is one conjunction of atoms is written as
+  such; any other goal (a disjunction) is compiled away, since the ``pddl`` package refuses
+  disjunctive problem goals: zero-cost operators ``reach-goal--K``, one per case of the
+  disjunction, add the atom ``(reached-goal)``, which is then the goal.
 
 The **PPDDL** version has one operator per (action, state) whose effect is
 ``(probabilistic p1 e1 p2 e2 ...)`` over the successors that change the state; the
@@ -49,6 +51,7 @@ Examples
 
 from __future__ import annotations
 
+import itertools
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -60,7 +63,7 @@ from ..atomic import atomic_text
 from ..errors import ValidationError, did_you_mean
 from ..model import Model
 from .lexical import PDDL_NAMES, positional
-from .preflight import require_well_formed
+from .preflight import normalised
 
 Determinisation = Literal["all-outcomes", "most-likely"]
 DOMAIN_SUFFIX = "_domain.pddl"
@@ -177,23 +180,28 @@ class _StateText:
         return parts
 
 
-def _goal_formula(states: _StateText, mask: np.ndarray) -> tuple[str, bool]:
-    """The goal formula and whether it needs ``:disjunctive-preconditions``."""
+def _goal_cases(states: _StateText, mask: np.ndarray) -> list[list[str]]:
+    """The goal as a disjunction of conjunctions of atoms (one case per list).
+
+    A goal that is a product of per-variable value sets gives one case per combination of
+    the constrained variables' values (a single case if each has one value); any other goal
+    gives one case per goal state.
+    """
     chosen = np.flatnonzero(mask)
     digits = states.digits(chosen)
-    value_sets = [np.unique(digits[:, i]) for i in range(digits.shape[1])]
-    if int(np.prod([len(v) for v in value_sets])) == len(chosen):  # a product of value sets
-        parts, disjunctive = [], False
-        for i, values in enumerate(value_sets):
-            if len(values) == len(states.atoms[i]):
-                continue  # every value allowed: no constraint
-            atoms = [f"({states.atoms[i][v]})" for v in values.tolist()]
-            parts.append(atoms[0] if len(atoms) == 1 else f"(or {' '.join(atoms)})")
-            disjunctive |= len(atoms) > 1
-        if not parts:
-            return "(and)", False
-        return (parts[0] if len(parts) == 1 else f"(and {' '.join(parts)})"), disjunctive
-    return f"(or {' '.join(states.conjunction(s) for s in chosen.tolist())})", True
+    value_sets = [np.unique(digits[:, i]).tolist() for i in range(digits.shape[1])]
+    if int(np.prod([len(v) for v in value_sets])) != len(chosen):
+        return [[states.atoms[i][d] for i, d in enumerate(states.all_digits[s])] for s in chosen]
+    constrained = [i for i, v in enumerate(value_sets) if len(v) < len(states.atoms[i])]
+    combos = itertools.product(*(value_sets[i] for i in constrained))
+    return [
+        [states.atoms[i][d] for i, d in zip(constrained, combo, strict=True)] for combo in combos
+    ]
+
+
+def _conjunction(atoms: list[str]) -> str:
+    parts = [f"({a})" for a in atoms]
+    return parts[0] if len(parts) == 1 else f"(and {' '.join(parts)})"
 
 
 def _costs(model: Model) -> np.ndarray:
@@ -279,7 +287,7 @@ def build(
         If the model is malformed, the goal label is unknown or empty, or
         ``determinisation`` is unknown.
     """
-    require_well_formed(model, "pddl")
+    model = normalised(model, "pddl")
     if determinisation not in ("all-outcomes", "most-likely"):
         raise ValidationError(
             f"unknown determinisation '{determinisation}'",
@@ -290,7 +298,18 @@ def build(
     actions = PDDL_NAMES.unique(model.actions.names(), set(PDDL_NAMES.reserved))
     costs = _costs(model)
     mask = goal_mask(model, goal)
-    goal_text, disjunctive = _goal_formula(states, mask)
+    cases = _goal_cases(states, mask)
+    goal_operators = []
+    if len(cases) == 1:
+        goal_text = _conjunction(cases[0])
+    else:  # a disjunctive goal, compiled into free operators that add one goal atom
+        reached = PDDL_NAMES.unique(["reached-goal"], {a for row in atoms for a in row})[0]
+        goal_text = f"({reached})"
+        effect = [f"({reached})", _cost_effect(0.0)]
+        goal_operators = [
+            _operator(f"reach-goal--{k}", _conjunction(case), effect)
+            for k, case in enumerate(cases, start=1)
+        ]
 
     classical, probabilistic = [], []
     for a, action in enumerate(actions):
@@ -323,15 +342,18 @@ def build(
             )
 
     name = PDDL_NAMES.legal(model.name)
-    requirements = [":strips", ":action-costs"] + (
-        [":disjunctive-preconditions"] if disjunctive else []
-    )
+    requirements = [":strips", ":action-costs"]
+    predicates = atoms + ([[reached]] if goal_operators else [])
+    classical += goal_operators
+    probabilistic += goal_operators
     init = states.conjunction(int(np.argmax(model.b0)))
     init_atoms = init[5:-1] if init.startswith("(and ") else init
     return PddlTexts(
-        domain=_domain(name, requirements, atoms, classical),
+        domain=_domain(name, requirements, predicates, classical),
         problem=_problem(name, init_atoms, goal_text),
-        ppddl_domain=_domain(name, [*requirements, ":probabilistic-effects"], atoms, probabilistic),
+        ppddl_domain=_domain(
+            name, [*requirements, ":probabilistic-effects"], predicates, probabilistic
+        ),
         ppddl_problem=_problem(name, init_atoms, goal_text),
         atoms=atoms,
         goal_states=np.flatnonzero(mask),

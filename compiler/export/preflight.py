@@ -4,6 +4,10 @@ Storm reads DRN rows without summing them, pyRDDLGym checks a ``Discrete`` only 
 it samples, and classical planners never see probabilities at all, so a broken model would
 be exported silently. :func:`require_well_formed` refuses it with the first offending row.
 
+Rows within Cassandra's tolerance of 1 (the classic benchmarks hold rows such as
+``0.066667 * 15``) are accepted, and :func:`normalised` rescales them to sum to 1 in double
+precision, which pyRDDLGym (``np.allclose``) and pypddl (sum at most 1) need.
+
 Examples
 --------
 >>> import numpy as np
@@ -21,14 +25,16 @@ compiler.errors.ValidationError: error: cannot export to rddl: T[go] row 'b' sum
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import scipy.sparse as sp
 
 from ..errors import ValidationError
 from ..model import Model
 
-#: Row sums may differ from 1 by this much (Cassandra's parsers allow 1e-5).
-ROW_TOLERANCE = 1e-6
+#: Row sums may differ from 1 by this much (Cassandra's parsers, pomdp-solve and SARSOP's).
+ROW_TOLERANCE = 1e-5
 
 
 def _bad_row(matrix: sp.csr_matrix) -> tuple[int, str] | None:
@@ -38,7 +44,54 @@ def _bad_row(matrix: sp.csr_matrix) -> tuple[int, str] | None:
         return int(np.searchsorted(matrix.indptr, first, side="right")) - 1, "has a negative entry"
     sums = np.asarray(matrix.sum(axis=1)).ravel()
     bad = np.flatnonzero(np.abs(sums - 1.0) > ROW_TOLERANCE)
-    return (int(bad[0]), f"sums to {sums[bad[0]]:.6g}, not 1") if bad.size else None
+    return (int(bad[0]), f"sums to {float(sums[bad[0]])!r}, not 1") if bad.size else None
+
+
+def _rescaled(matrix: sp.csr_matrix) -> sp.csr_matrix:
+    sums = np.asarray(matrix.sum(axis=1)).ravel()
+    return sp.csr_matrix(sp.diags(1.0 / np.where(sums > 0, sums, 1.0)) @ matrix)
+
+
+def normalised(model: Model, format_name: str) -> Model:
+    """Check ``model`` (:func:`require_well_formed`) and return it with every row summing to 1.
+
+    Parameters
+    ----------
+    model : Model
+    format_name : str
+        Named in error messages.
+
+    Returns
+    -------
+    Model
+        ``model`` itself if nothing needs rescaling, else a copy with rescaled T, O and b0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> m = Model(S, A, FactoredSpace.flat(["z"], "o"), [[[0.333333, 0.666666], [0, 1]]],
+    ...           [np.ones((2, 1))], np.zeros((2, 1)), [1.0, 0.0], 0.9)
+    >>> float(normalised(m, "drn").T[0].sum(axis=1).max())
+    1.0
+    """
+    require_well_formed(model, format_name)
+    exact = (
+        all(
+            np.array_equal(np.asarray(m.sum(axis=1)).ravel(), np.ones(m.shape[0]))
+            for m in (*model.T, *model.O)
+        )
+        and float(model.b0.sum()) == 1.0
+    )
+    if exact:
+        return model
+    return dataclasses.replace(
+        model,
+        T=[_rescaled(t) for t in model.T],
+        O=[_rescaled(o) for o in model.O],
+        b0=model.b0 / model.b0.sum(),
+    )
 
 
 def require_well_formed(model: Model, format_name: str) -> None:

@@ -56,7 +56,7 @@ from ..model import Model
 from ..space import FactoredSpace
 from .factoring import drop_independent_axes, factors, indicators, marginals
 from .lexical import RDDL_NAMES, positional
-from .preflight import require_well_formed
+from .preflight import normalised
 
 #: Largest dense table (entries) built to look for independent parents; bigger joint tables
 #: are written from the sparse matrices with every parent kept.
@@ -336,7 +336,7 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     >>> "state = @l;" in e.instance, e.started
     (True, False)
     """
-    require_well_formed(model, "rddl")
+    model = normalised(model, "rddl")
     names = _Names()
     point = np.flatnonzero(model.b0 > 0)
     started = point.size != 1
