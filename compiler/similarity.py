@@ -15,7 +15,8 @@ it and combines the modalities into the product observation space.
   ``m(i, j) = |F_i ∩ F_j| / |F_i ∪ F_j| * exp(-alpha * margin(i, j))``: activities that
   share many important features and that the classifier separates by a small margin are
   confused more (pointing forward vs. backward with the same arm, not pointing vs. walking).
-- **Localisation** with one accuracy (:func:`accuracy_metric`).
+- **Localisation** with one accuracy, errors going to neighbouring regions
+  (:func:`accuracy_metric`).
 
 Examples
 --------
@@ -234,17 +235,26 @@ def _jaccard(x: frozenset[str], y: frozenset[str]) -> float:
 
 
 def accuracy_metric(size: int, accuracy: float) -> np.ndarray:
-    """``accuracy`` on the diagonal, the rest spread evenly over the other values.
+    """``accuracy`` on the diagonal, the rest shared by the neighbouring values.
+
+    Localisation confuses a region with the regions next to it (in the variable's value
+    order), never with far away ones, which also keeps the observation model sparse. At the
+    two ends the single neighbour gets the whole error mass.
 
     Examples
     --------
     >>> accuracy_metric(3, 0.8).round(2).tolist()
-    [[0.8, 0.1, 0.1], [0.1, 0.8, 0.1], [0.1, 0.1, 0.8]]
+    [[0.8, 0.2, 0.0], [0.1, 0.8, 0.1], [0.0, 0.2, 0.8]]
     """
     if size == 1:
         return np.ones((1, 1))
-    m = np.full((size, size), (1.0 - accuracy) / (size - 1))
-    np.fill_diagonal(m, accuracy)
+    m = np.zeros((size, size))
+    index = np.arange(size)
+    m[index, index] = accuracy
+    neighbours = np.full(size, 2.0)
+    neighbours[[0, -1]] = 1.0
+    m[index[1:], index[:-1]] = (1.0 - accuracy) / neighbours[1:]
+    m[index[:-1], index[1:]] = (1.0 - accuracy) / neighbours[:-1]
     return m
 
 
