@@ -161,6 +161,9 @@ class CassandraParser:
 
     def error(self, message: str, at: int, hint: str | None = None) -> ModelFileError:
         """A located :class:`ModelFileError` at token ``at`` (to be raised)."""
+        if hint is None and self.tokens[at][:1] in (".", "+", "-") and at < self.n_tokens:
+            if re.match(r"[+-]?\.\d", self.tokens[at]):
+                hint = "numbers need a digit before the point: write 0.5, not .5"
         return ModelFileError(message, self.location(at), hint)
 
     def warn(self, message: str, at: int, hint: str | None = None) -> None:
@@ -234,8 +237,6 @@ class CassandraParser:
 
     def _unexpected(self, at: int) -> ModelFileError:
         token = self.tokens[at]
-        if token.startswith("."):
-            return self.error(f"illegal token '{token}'", at, "numbers need a leading digit: 0.5")
         if _is_number(token):
             return self.error(
                 f"unexpected number {token} where a statement should begin",
@@ -244,6 +245,12 @@ class CassandraParser:
             )
         statements = ["discount:", "values:", "states:", "actions:", "observations:"]
         statements += ["start:", "T:", "O:", "R:"]
+        if token == ":" and at > 0 and _NAME.match(self.tokens[at - 1]):
+            # a misspelt keyword: a name list before it swallowed it as one more name
+            word = self.tokens[at - 1]
+            return self.error(
+                f"unknown statement '{word}:'", at - 1, did_you_mean(word + ":", statements)
+            )
         return self.error(
             f"unexpected {self._describe(at)} where a statement should begin",
             at,
@@ -612,7 +619,7 @@ class CassandraParser:
                 more = f" ({bad.size - 1} more rows of this action too)" if bad.size > 1 else ""
                 raise self.error(
                     f"the {kind} row of action '{actions[a]}', state '{states[s]}' sums to "
-                    f"{sums[s]!r}, not 1{more}",
+                    f"{float(sums[s])!r}, not 1{more}",
                     self.statements[k],
                     f"the probabilities over {cols} must add up to 1 (tolerance {SUM_TOLERANCE})",
                 )
