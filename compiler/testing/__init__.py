@@ -69,6 +69,7 @@ def assert_valid(model: Model, atol: float = DEFAULT_ATOL) -> None:
     >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
     >>> assert_valid(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[0.0]], [1.0], 0.9))
     """
+    __tracebackhide__ = True  # pytest: show the user's test line, not ours
     _fail_on(errors(check_model(model, atol)), model)
 
 
@@ -97,6 +98,7 @@ def assert_stochastic(model: Model, atol: float = DEFAULT_ATOL) -> None:
     AssertionError: 1 problem in model 'model':
       error: T row of state 's' under action 'a' sums to 0.5, not 1
     """
+    __tracebackhide__ = True  # pytest: show the user's test line, not ours
     found = [
         d
         for d in check_model(model, atol, reachability=False)
@@ -106,6 +108,7 @@ def assert_stochastic(model: Model, atol: float = DEFAULT_ATOL) -> None:
 
 
 def _fail_on(found: list, model: Model) -> None:  # noqa: ANN001 - list of Diagnostic
+    __tracebackhide__ = True
     if found:
         noun = "problem" if len(found) == 1 else "problems"
         lines = format_diagnostics(found).splitlines()
@@ -166,6 +169,7 @@ def assert_entry(
     >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
     >>> assert_entry(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[4.0]], [1.0], 0.9), "R", "s", "a", 4)
     """
+    __tracebackhide__ = True  # pytest: show the user's test line, not ours
     if table not in ENTRY_FORMS:
         raise ValueError(f"unknown table {table!r}; expected 'T', 'O' or 'R'")
     names, expected = entry[:-1], entry[-1] if entry else None

@@ -61,7 +61,10 @@ def pomdpc_compile(request: pytest.FixtureRequest) -> Compile:
             try:
                 cache[resolved] = load_model(resolved)
             except PomdpcError as err:
-                pytest.fail(err.format(), pytrace=False)
+                problem = err.format()
+            else:
+                return cache[resolved]
+            pytest.fail(problem, pytrace=False)  # outside the except: no chained traceback
         return cache[resolved]
 
     return compile_once
