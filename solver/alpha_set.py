@@ -52,7 +52,12 @@ class AlphaSet:
 
     def vectors(self) -> np.ndarray:
         """``(K, |S|)`` copy of the vectors."""
-        return self.vectors_t.view().T.copy()
+        return self.vectors_t.view()[:, : len(self)].T.copy()
+
+    def policy_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(vectors, actions)``, consistent even after an interrupted :meth:`add`."""
+        count = min(len(self.vectors_t), len(self.actions))
+        return self.vectors_t.view()[:, :count].T.copy(), self.actions.view()[:count].copy()
 
     def best(
         self, support: np.ndarray, columns: np.ndarray, start: int = 0

@@ -231,6 +231,26 @@ class SolverModel:
         g = np.bincount(rows, probs * gamma_t[rows, best[cols]], minlength=self.num_states)
         return self.R[:, action] + self.discount * (self.T[action] @ g)
 
+    def backup_from_children(
+        self,
+        action: int,
+        gamma_t: np.ndarray,
+        child_actions: np.ndarray,
+        child_observations: np.ndarray,
+        child_best: np.ndarray,
+        fallback: int,
+    ) -> np.ndarray:
+        """:meth:`backup_alpha` with the best alpha of each child of ``action``.
+
+        ``child_best[k]`` is the column of ``gamma_t`` best at child ``k`` (an unnormalised
+        column of :class:`Successors`); observations without a child (probability below
+        1e-10) use ``fallback``, the alpha best at the parent, as SARSOP does.
+        """
+        chosen = np.full(self.num_observations, fallback, dtype=np.int64)
+        mine = child_actions == action
+        chosen[child_observations[mine]] = child_best[mine]
+        return self.backup_alpha(action, gamma_t, chosen)
+
     def expected_rewards(self, beliefs: sp.csr_matrix) -> np.ndarray:
         """``R(b, a)`` for every row of a sparse belief matrix, shape ``(n, |A|)``."""
         return np.asarray(beliefs @ self.R)

@@ -144,10 +144,14 @@ class BoundSearch:
         )
         action = int(np.argmax(q_lower))
         if q_lower[action] > tree.lower.view()[node] + IMPROVEMENT:
-            chosen = np.full(sm.num_observations, tree.best_alpha.view()[node], dtype=np.int64)
-            mine = actions == action
-            chosen[tree.edge_observation.view()[edges][mine]] = edge_best[mine]
-            alpha = sm.backup_alpha(action, gamma.vectors_t.view(), chosen)
+            alpha = sm.backup_from_children(
+                action,
+                gamma.vectors_t.view(),
+                actions,
+                tree.edge_observation.view()[edges],
+                edge_best,
+                int(tree.best_alpha.view()[node]),
+            )
             idx, vals = tree.belief(node)
             new_value = float(alpha[idx] @ vals)
             if new_value > tree.lower.view()[node] + IMPROVEMENT:
@@ -248,11 +252,11 @@ class BoundSearch:
         """Seconds since the search started (after the initial bounds)."""
         return time.perf_counter() - self._clock_start
 
-    def record(self) -> None:
-        """Append the root bounds to the history and report progress."""
+    def record(self, *, report: bool = True) -> None:
+        """Append the root bounds to the history and (unless ``report`` is False) report them."""
         seconds = self.elapsed()
         self.history.record(seconds, self.lower_root(), self.upper_root())
-        if self.progress is not None:
+        if report and self.progress is not None:
             self.progress(
                 ProgressEvent(
                     seconds,
@@ -284,7 +288,7 @@ class BoundSearch:
                 self.record()
         except KeyboardInterrupt:
             interrupted = True
-            self.record()
+            self.record(report=False)
         return self.policy(interrupted=interrupted)
 
     def out_of_time(self) -> bool:
@@ -313,9 +317,10 @@ class BoundSearch:
         """The current lower bound as a policy, with bounds, history and statistics."""
         info = self.stats()
         info["interrupted"] = interrupted
+        vectors, actions = self.gamma.policy_arrays()
         return AlphaVectorPolicy(
-            vectors=self.gamma.vectors(),
-            actions=self.gamma.actions.view().copy(),
+            vectors=vectors,
+            actions=actions,
             lower=self.lower_root(),
             upper=self.upper_root(),
             history=self.history,

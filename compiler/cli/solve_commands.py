@@ -1,0 +1,129 @@
+"""``pomdpc solve``: load (or compile) a model, run a point-based solver, report the bounds.
+
+Examples
+--------
+>>> import argparse
+>>> parser = argparse.ArgumentParser(prog="pomdpc")
+>>> register(parser.add_subparsers())
+>>> args = parser.parse_args(["solve", "m.pomdp", "--method", "hsvi", "--timeout", "5"])
+>>> args.method, args.timeout, args.gap
+('hsvi', 5.0, 0.001)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..errors import Location, ModelFileError, PomdpcError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``solve`` subcommand."""
+    from solver.solve import METHODS
+
+    parser = subparsers.add_parser(
+        "solve",
+        help="solve a model with a point-based solver (sarsop, hsvi, pbvi, perseus)",
+        description="Solve MODEL (.pomdp, .pomdpx, .npz, or a scenario .yaml compiled on the "
+        "way) and print the lower and upper bounds on the value of its initial belief.",
+    )
+    parser.add_argument("model", metavar="MODEL", help="model file")
+    parser.add_argument("--method", default="sarsop", choices=sorted(METHODS))
+    parser.add_argument(
+        "--timeout", type=float, default=60.0, metavar="S", help="seconds of solving (60)"
+    )
+    parser.add_argument(
+        "--gap", type=float, default=1e-3, metavar="G", help="target upper-lower gap (1e-3)"
+    )
+    parser.add_argument(
+        "-o", "--output", metavar="POLICY", help="write the policy (.npz ours, .policy SARSOP XML)"
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--quiet", action="store_true", help="no progress display")
+    parser.add_argument("--plot", metavar="FILE.png", help="write a convergence plot")
+    parser.add_argument("--seed", type=int, default=0, metavar="K", help="random seed (0)")
+    parser.set_defaults(handler=run_solve)
+
+
+def _finite(value: float) -> float | None:
+    return float(value) if math.isfinite(value) else None
+
+
+def _save_policy(policy: Any, path: Path, model: Any) -> None:
+    suffix = path.suffix.lower()
+    if suffix not in (".npz", ".policy"):
+        raise ModelFileError(
+            f"cannot tell the policy format of '{path.name}'",
+            Location(str(path)),
+            "use a .npz (pomdpc) or .policy (SARSOP XML) file name",
+        )
+    if suffix == ".npz":
+        policy.save(path)
+        return
+    try:
+        from solver.policy_xml import write_policy
+    except ImportError:
+        raise ModelFileError(
+            "writing SARSOP .policy files is not available in this installation",
+            Location(str(path)),
+            "write a .npz policy instead",
+        ) from None
+    write_policy(policy, path, model=model)
+
+
+def run_solve(args: argparse.Namespace) -> int:
+    """Handler of ``pomdpc solve``."""
+    from compiler.io import load_model
+    from solver.progress import TerminalProgress
+    from solver.solve import solve
+
+    model = load_model(args.model)
+    if args.timeout <= 0 or args.gap < 0:
+        raise PomdpcError("--timeout must be positive and --gap non-negative")
+    display = None if args.quiet or args.json else TerminalProgress(sys.stderr)
+    policy = solve(
+        model,
+        args.method,
+        timeout=args.timeout,
+        target_gap=args.gap,
+        seed=args.seed,
+        progress=display,
+    )
+    if display is not None:
+        display.final()
+    if args.output:
+        _save_policy(policy, Path(args.output), model)
+    if args.plot:
+        from solver.plot import plot_history
+
+        plot_history(policy.history, Path(args.plot), title=f"{model.name}: {policy.method}")
+    seconds = float(policy.info.get("seconds", 0.0))
+    if args.json:
+        report = {
+            "model": str(args.model),
+            "method": policy.method,
+            "lower": _finite(policy.lower),
+            "upper": _finite(policy.upper),
+            "gap": _finite(policy.upper - policy.lower),
+            "seconds": seconds,
+            "alphas": policy.num_vectors,
+            "states": model.num_states,
+            "actions": model.num_actions,
+            "observations": model.num_observations,
+            "info": policy.info,
+            "output": args.output,
+        }
+        print(json.dumps(report))
+    else:
+        stopped = " (interrupted)" if policy.info.get("interrupted") else ""
+        print(
+            f"{model.name}: {policy.method} lower {policy.lower:.6g} upper {policy.upper:.6g} "
+            f"gap {policy.upper - policy.lower:.3g} after {seconds:.2f} s, "
+            f"{policy.num_vectors} alpha vectors{stopped}"
+        )
+    return 0

@@ -1,0 +1,140 @@
+"""PBVI: point-based value iteration with belief-set expansion (Pineau, Gordon & Thrun 2003).
+
+The belief set starts as ``{b0}``. Each iteration backs up every belief of the set once (a
+vector kept only where it does not lose value, so the value at each belief, b0 included,
+never decreases), then expands the set: from every belief, one successor is simulated per
+action and the one farthest (L1) from the set is added, which roughly doubles the set.
+
+Examples
+--------
+>>> from solver.testing_models import tiger
+>>> policy = PBVI(tiger()).run(timeout=5.0, target_gap=1e-3)
+>>> abs(policy.lower - 19.3711) / 19.3711 < 0.005
+True
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from compiler.model import Model
+
+from .kernels import sparse_belief
+from .point_based import PointBasedRun, belief_matrix, point_backup
+from .policy import AlphaVectorPolicy
+from .progress import ProgressCallback
+
+
+class PBVI(PointBasedRun):
+    """Full backups over a belief set that grows by stochastic simulation.
+
+    Parameters
+    ----------
+    model : Model
+    backups_per_expansion : int
+        Sweeps over the set between two expansions.
+    max_beliefs : int
+        The set stops growing at this size.
+    seed, progress
+        As for every solver.
+    """
+
+    method = "pbvi"
+
+    def __init__(
+        self,
+        model: Model,
+        *,
+        backups_per_expansion: int = 3,
+        max_beliefs: int = 4000,
+        seed: int = 0,
+        progress: ProgressCallback | None = None,
+    ):
+        super().__init__(model, seed=seed, progress=progress)
+        self.sweeps = backups_per_expansion
+        self.max_beliefs = max_beliefs
+        self.beliefs = [self.sm.b0.copy()]
+
+    def sweep(self, deadline: float) -> bool:
+        """Back up every belief once; False if the deadline cut the sweep short."""
+        matrix = belief_matrix(self.beliefs, self.sm.num_states)
+        old_values = self.value_at(matrix)
+        scores = np.asarray(matrix @ self.gamma.vectors_t.view())
+        old_best = scores.argmax(axis=1)
+        vectors, actions = [], []
+        for i, belief in enumerate(self.beliefs):
+            if time.perf_counter() >= deadline:
+                return False
+            alpha, action, value = point_backup(self.sm, self.gamma, *sparse_belief(belief))
+            self.backups += 1
+            if value + 1e-12 < old_values[i]:
+                k = int(old_best[i])
+                alpha, action = (
+                    self.gamma.vectors_t.view()[:, k].copy(),
+                    int(self.gamma.actions.view()[k]),
+                )
+            vectors.append(alpha)
+            actions.append(action)
+        self.replace_alphas(vectors, actions)
+        self.iterations += 1
+        return True
+
+    def expand(self) -> None:
+        """Add, for each belief, its simulated successor farthest from the set."""
+        sm, rng = self.sm, self.rng
+        current = np.vstack(self.beliefs)
+        added = []
+        for belief in list(self.beliefs):
+            if len(self.beliefs) + len(added) >= self.max_beliefs:
+                break
+            candidates = []
+            for action in range(sm.num_actions):
+                state = rng.choice(sm.num_states, p=belief / belief.sum())
+                row = sm.T[action].getrow(state)
+                if row.nnz == 0:
+                    continue
+                nxt = int(rng.choice(row.indices, p=row.data / row.data.sum()))
+                obs_row = sm.O[action].getrow(nxt)
+                obs = int(rng.choice(obs_row.indices, p=obs_row.data / obs_row.data.sum()))
+                idx, vals, probability = sm.successor_belief(*sparse_belief(belief), action, obs)
+                if probability > 0.0:
+                    child = np.zeros(sm.num_states)
+                    child[idx] = vals
+                    candidates.append(child)
+            if not candidates:
+                continue
+            pool = np.vstack([current, *added]) if added else current
+            distance = [np.abs(pool - c).sum(axis=1).min() for c in candidates]
+            best = int(np.argmax(distance))
+            if distance[best] > 1e-9:
+                added.append(candidates[best])
+        self.beliefs.extend(added)
+
+    def run(self, *, timeout: float, target_gap: float) -> AlphaVectorPolicy:
+        """Alternate sweeps and expansions until ``timeout`` (or the gap closes)."""
+        deadline = self.started + timeout
+        self.record(len(self.beliefs))
+        interrupted = False
+        try:
+            while time.perf_counter() < deadline and self.upper - self.lower() > target_gap:
+                for _ in range(self.sweeps):
+                    if not self.sweep(deadline):
+                        break
+                    self.record(len(self.beliefs))
+                if time.perf_counter() < deadline:
+                    before = len(self.beliefs)
+                    self.expand()
+                    if len(self.beliefs) == before and self.sweeps_converged():
+                        break
+        except KeyboardInterrupt:
+            interrupted = True
+        return self.policy(len(self.beliefs), interrupted=interrupted)
+
+    def sweeps_converged(self) -> bool:
+        """True when one more sweep changes no belief's value (the set is final)."""
+        matrix = belief_matrix(self.beliefs, self.sm.num_states)
+        before = self.value_at(matrix)
+        self.sweep(float("inf"))
+        return bool(np.max(self.value_at(matrix) - before) < 1e-9)

@@ -1,0 +1,142 @@
+"""Perseus: randomised point-based value iteration (Spaan & Vlassis 2005).
+
+A belief set ``B`` is gathered once by random walks from the initial belief. Each stage backs
+up randomly chosen beliefs of ``B`` that the new value function does not yet improve, until
+every belief in ``B`` is at least as good as before, so the value at every ``b`` in ``B``
+(the initial belief included) never decreases.
+
+Examples
+--------
+>>> from solver.testing_models import tiger
+>>> policy = Perseus(tiger(), num_beliefs=200).run(timeout=5.0, target_gap=1e-3)
+>>> abs(policy.lower - 19.3711) / 19.3711 < 0.005
+True
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from compiler.model import Model
+
+from .kernels import sparse_belief
+from .point_based import PointBasedRun, belief_matrix, point_backup
+from .policy import AlphaVectorPolicy
+from .progress import ProgressCallback
+
+#: A stage "gains nothing" when it raises no belief's value by more than this...
+CONVERGED = 1e-9
+#: ...and the run stops after this many such stages in a row (each picks other beliefs).
+IDLE_STAGES = 10
+
+
+def random_beliefs(run: PointBasedRun, count: int, horizon: int) -> list[np.ndarray]:
+    """Up to ``count`` distinct beliefs from random-action walks of ``horizon`` steps from b0.
+
+    The walk samples the observation from ``P(o | b, a)`` directly (no hidden state); it
+    stops after ``5 * count`` steps, so models with few reachable beliefs give a small set.
+    """
+    sm, rng = run.sm, run.rng
+    beliefs = [sm.b0.copy()]
+    seen = {np.round(sm.b0, 9).tobytes()}
+    root = sparse_belief(sm.b0)
+    idx, vals = root
+    for step in range(5 * count):
+        if len(beliefs) >= count:
+            break
+        if step % horizon == 0:
+            idx, vals = root
+        succ = sm.successors(idx, vals)
+        action = int(rng.integers(sm.num_actions))
+        mine = np.flatnonzero(succ.actions == action)
+        if mine.size == 0:
+            idx, vals = root
+            continue
+        weights = succ.probabilities[mine]
+        k = int(rng.choice(mine, p=weights / weights.sum()))
+        idx, vals = succ.child_belief(k)
+        belief = np.zeros(sm.num_states)
+        belief[idx] = vals
+        key = np.round(belief, 9).tobytes()
+        if key not in seen:
+            seen.add(key)
+            beliefs.append(belief)
+    return beliefs
+
+
+class Perseus(PointBasedRun):
+    """Randomised backups over a fixed random belief set.
+
+    Parameters
+    ----------
+    model : Model
+    num_beliefs : int
+        Size of the belief set.
+    horizon : int
+        Length of each random walk.
+    seed, progress
+        As for every solver.
+    """
+
+    method = "perseus"
+
+    def __init__(
+        self,
+        model: Model,
+        *,
+        num_beliefs: int = 1000,
+        horizon: int = 30,
+        seed: int = 0,
+        progress: ProgressCallback | None = None,
+    ):
+        super().__init__(model, seed=seed, progress=progress)
+        self.beliefs = random_beliefs(self, num_beliefs, horizon)
+        self.matrix = belief_matrix(self.beliefs, self.sm.num_states)
+        self.sparse = [sparse_belief(b) for b in self.beliefs]
+
+    def stage(self, deadline: float) -> float:
+        """One Perseus stage; returns the largest value gain over the belief set."""
+        old_values = self.value_at(self.matrix)
+        old_best = np.asarray(self.matrix @ self.gamma.vectors_t.view()).argmax(axis=1)
+        old_vectors = self.gamma.vectors_t.view()
+        old_actions = self.gamma.actions.view()
+        vectors: list[np.ndarray] = []
+        actions: list[int] = []
+        new_values = np.full(len(self.beliefs), -np.inf)
+        pending = np.arange(len(self.beliefs))
+        while pending.size and time.perf_counter() < deadline:
+            i = int(self.rng.choice(pending))
+            alpha, action, value = point_backup(self.sm, self.gamma, *self.sparse[i])
+            self.backups += 1
+            if value < old_values[i]:
+                alpha, action = old_vectors[:, old_best[i]].copy(), int(old_actions[old_best[i]])
+            vectors.append(alpha)
+            actions.append(action)
+            new_values = np.maximum(new_values, self.matrix @ alpha)
+            pending = np.flatnonzero(new_values < old_values)
+        if pending.size:  # out of time: keep the old vectors the stage has not replaced yet
+            for i in np.unique(old_best[pending]):
+                vectors.append(old_vectors[:, i].copy())
+                actions.append(int(old_actions[i]))
+        self.replace_alphas(vectors, actions)
+        self.iterations += 1
+        return float(np.max(self.value_at(self.matrix) - old_values))
+
+    def run(self, *, timeout: float, target_gap: float) -> AlphaVectorPolicy:
+        """Run stages until converged, the gap is closed, or ``timeout`` seconds pass."""
+        deadline = self.started + timeout
+        self.record(len(self.beliefs))
+        interrupted = False
+        idle = 0
+        try:
+            while time.perf_counter() < deadline and self.upper - self.lower() > target_gap:
+                gain = self.stage(deadline)
+                self.record(len(self.beliefs))
+                idle = idle + 1 if gain < CONVERGED else 0
+                if idle >= IDLE_STAGES:
+                    break
+        except KeyboardInterrupt:
+            interrupted = True
+        return self.policy(len(self.beliefs), interrupted=interrupted)

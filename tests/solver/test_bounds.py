@@ -1,0 +1,79 @@
+"""Initial bounds and the sawtooth bound: soundness against solved values, on random models."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from solver.bounds import blind_lower_bound, fast_informed_bound, mdp_upper_bound
+from solver.hsvi import HSVI
+from solver.kernels import SolverModel
+from solver.sawtooth import SawtoothBound
+from solver.testing_models import TIGER_VALUE, random_model, tiger
+
+
+def test_tiger_initial_bounds_bracket_the_optimum() -> None:
+    sm = SolverModel(tiger())
+    blind = blind_lower_bound(sm)
+    fib = fast_informed_bound(sm)
+    mdp = mdp_upper_bound(sm)
+    assert (blind @ sm.b0).max() == pytest.approx(-20.0)  # listening forever
+    assert (fib @ sm.b0).max() >= TIGER_VALUE
+    # the fast-informed bound is never looser than the MDP bound
+    assert np.all(fib <= mdp.T + 1e-9)
+    # FIB corners of tiger solve c = (10 - g) / (1 - g^2) (see sawtooth tests below)
+    assert fib.max(axis=0) == pytest.approx([(10 - 0.95) / (1 - 0.95**2)] * 2, rel=1e-4)
+
+
+def test_sawtooth_is_homogeneous_and_exact_at_its_pairs() -> None:
+    ub = SawtoothBound(corners=np.array([10.0, 6.0, 8.0]), planes=None)
+    ub.add(np.array([0, 1]), np.array([0.25, 0.75]), 3.0)
+    support = np.array([0, 1, 2])
+    at_pair = np.array([[0.25], [0.75], [0.0]])
+    values, _ = ub.evaluate(support, np.hstack([at_pair, 0.4 * at_pair]))
+    assert values == pytest.approx([3.0, 1.2])
+    # a belief outside the pair's support only gets the corners
+    values, _ = ub.evaluate(support, np.array([[0.5], [0.0], [0.5]]))
+    assert values == pytest.approx([9.0])
+
+
+def test_sawtooth_scans_only_newer_pairs_from_a_stamp() -> None:
+    ub = SawtoothBound(corners=np.array([10.0, 10.0]), planes=None)
+    ub.add(np.array([0, 1]), np.array([0.5, 0.5]), 4.0)
+    support, x = np.array([0, 1]), np.array([[0.5], [0.5]])
+    first, stamp = ub.evaluate(support, x)
+    ub.add(np.array([0]), np.array([1.0]), 2.0)
+    again, _ = ub.evaluate(support, x, since=stamp, previous=first)
+    full, _ = ub.evaluate(support, x)
+    assert again == pytest.approx(full)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    seed=st.integers(0, 10_000),
+    states=st.integers(2, 5),
+    actions=st.integers(1, 3),
+    observations=st.integers(1, 3),
+)
+def test_bounds_stay_sound_on_random_models(
+    seed: int, states: int, actions: int, observations: int
+) -> None:
+    """After a short HSVI run, U >= L at random beliefs, and both bracket the initial bounds."""
+    model = random_model(states, actions, observations, seed=seed, discount=0.8)
+    search = HSVI(model, seed=seed)
+    policy = search.run(timeout=0.5, target_gap=1e-6)
+    rng = np.random.default_rng(seed)
+    beliefs = rng.dirichlet(np.ones(states), size=20)
+    support = np.arange(states)
+    upper, _ = search.upper.evaluate(support, beliefs.T)
+    lower = (beliefs @ policy.vectors.T).max(axis=1)
+    assert np.all(lower <= upper + 1e-9)
+    sm = search.sm
+    fib = (beliefs @ fast_informed_bound(sm).T).max(axis=1)
+    assert np.all(upper <= fib + 1e-9)
+    # pruning keeps only vectors useful at reachable beliefs, so the blind bound is only
+    # guaranteed to be beaten at the initial belief
+    assert (blind_lower_bound(sm) @ sm.b0).max() <= policy.lower + 1e-9
+    assert policy.lower <= policy.upper + 1e-9
