@@ -5,5 +5,6 @@ compiler's upper tier or the ontology.
 """
 
 from .policy import AlphaVectorPolicy, BoundsHistory, Policy
+from .solve import METHODS, solve
 
-__all__ = ["AlphaVectorPolicy", "BoundsHistory", "Policy"]
+__all__ = ["METHODS", "AlphaVectorPolicy", "BoundsHistory", "Policy", "solve"]
