@@ -229,6 +229,7 @@ class _Engine:
                 rows, self.row_filter, assume_unique=True, return_indices=True
             )
         written = 0
+        shared: dict[str, Any] = {}
         for a in action_ids.tolist():
             call = OpCall(
                 op=op,
@@ -243,6 +244,7 @@ class _Engine:
                 other_table=lambda b, name=op.table: self.table(name, b),
                 row_subset=subset,
                 op_rows=selected,
+                shared=shared,
             )
             keys = FUNCTIONS[op.function].apply(call)
             written += int(np.asarray(keys).size)

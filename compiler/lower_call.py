@@ -17,7 +17,7 @@ Examples
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
@@ -79,6 +79,17 @@ class OpCall:
     other_table: Callable[[int], SparseTable]
     row_subset: np.ndarray | None = None
     op_rows: int = 0
+    shared: dict[str, Any] = field(default_factory=dict)
+
+    def once(self, key: str, compute: Callable[[], Any]) -> Any:
+        """``compute()``, evaluated once per op and shared by every action it applies to.
+
+        For results that depend only on the op and the selected rows (the rows a
+        ``product`` or ``similarity`` writes), not on the action's current matrix.
+        """
+        if key not in self.shared:
+            self.shared[key] = compute()
+        return self.shared[key]
 
     # -- errors ----------------------------------------------------------------------
     def fail(self, message: str, hint: str | None = None) -> NoReturn:
@@ -379,6 +390,10 @@ def rowwise_product(
         chosen = np.asarray(digits, dtype=np.int64)[origin]
         starts = factor.indptr[chosen]
         counts = factor.indptr[chosen + 1] - starts
+        if counts.size and counts.min() == 1 == counts.max():  # e.g. identity: no fan-out
+            out_cols = out_cols * factor.shape[1] + factor.indices[starts]
+            out_vals = out_vals * factor.data[starts]
+            continue
         picked = ragged_arange(starts, counts)
         origin = np.repeat(origin, counts)
         out_cols = np.repeat(out_cols, counts) * factor.shape[1] + factor.indices[picked]

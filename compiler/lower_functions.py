@@ -21,6 +21,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.sparse as sp
 
 from .lower_call import OpCall, apply_effect, parse_effect, rowwise_product, variable_matrix
 from .lower_table import union_keys
@@ -248,6 +249,10 @@ def op_product(call: OpCall) -> np.ndarray:
     """
     if call.table != "T":
         call.fail("product applies to T only")
+    return _replace_rows(call, *call.once("rows", lambda: _product_rows(call)))
+
+
+def _product_rows(call: OpCall) -> tuple[np.ndarray, np.ndarray]:
     spec = call.params.get("factors", {})
     if not isinstance(spec, Mapping):
         call.fail("parameter 'factors' must map variables to transition tables")
@@ -267,7 +272,7 @@ def op_product(call: OpCall) -> np.ndarray:
         )
         factors.append((digits[:, position], matrix))
     rows, cols, values = rowwise_product(call.rows, factors, call.guard_size)
-    return _replace_rows(call, call.store.key(rows, cols), values)
+    return call.store.key(rows, cols), values
 
 
 def op_similarity(call: OpCall) -> np.ndarray:
@@ -293,6 +298,10 @@ def op_similarity(call: OpCall) -> np.ndarray:
     """
     if call.table != "O":
         call.fail("similarity builds observation models: use it on table O")
+    return _replace_rows(call, *call.once("rows", lambda: _similarity_rows(call)))
+
+
+def _similarity_rows(call: OpCall) -> tuple[np.ndarray, np.ndarray]:
     spec = call.params.get("metrics", {})
     if not isinstance(spec, Mapping):
         call.fail("parameter 'metrics' must map observation variables to similarity metrics")
@@ -303,7 +312,7 @@ def op_similarity(call: OpCall) -> np.ndarray:
     for observed in call.observations.variables:
         if observed.name not in spec:
             uniform = np.full((1, observed.size), 1.0 / observed.size)
-            factors.append((np.zeros(call.rows.size, dtype=np.int64), _csr(uniform)))
+            factors.append((np.zeros(call.rows.size, dtype=np.int64), sp.csr_matrix(uniform)))
             continue
         metric = spec[observed.name]
         source = observed.name
@@ -319,15 +328,9 @@ def op_similarity(call: OpCall) -> np.ndarray:
         if (sums <= 0).any():
             value = state_variable.values[int(np.flatnonzero(sums <= 0)[0])]
             call.fail(f"{what}: the row of state value '{value}' is all zero")
-        factors.append((digits[:, position], _csr(m / sums[:, None])))
+        factors.append((digits[:, position], sp.csr_matrix(m / sums[:, None])))
     rows, cols, values = rowwise_product(call.rows, factors, call.guard_size)
-    return _replace_rows(call, call.store.key(rows, cols), values)
-
-
-def _csr(dense: np.ndarray):  # noqa: ANN202 - local helper
-    import scipy.sparse as sp
-
-    return sp.csr_matrix(dense)
+    return call.store.key(rows, cols), values
 
 
 def _state_position(call: OpCall, name: str, observed: str) -> int:

@@ -203,8 +203,12 @@ class SparseTable:
             raise ValueError(f"unknown merge mode {mode!r}")
         absent = ~present
         if absent.any():
-            self.keys = np.insert(self.keys, at[absent], keys[absent])
-            self.values = np.insert(self.values, at[absent], values[absent])
+            # both runs are sorted: a stable argsort (timsort) merges them in linear time,
+            # faster than np.insert's shifting when many entries are new
+            merged = np.concatenate([self.keys, keys[absent]])
+            order = np.argsort(merged, kind="stable")
+            self.keys = merged[order]
+            self.values = np.concatenate([self.values, values[absent]])[order]
 
     def add_entries(self, keys: np.ndarray, values: np.ndarray) -> None:
         """Add possibly unsorted, repeated ``keys``' values into the table."""
