@@ -11,10 +11,12 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from compiler.cli import main
-from compiler.errors import ScenarioError
-from compiler.scenario import load_scenario
+from compiler.errors import PomdpcError, ScenarioError
+from compiler.scenario import compile_text, load_scenario
 
 BAD = Path(__file__).resolve().parents[1] / "data" / "bad_scenarios"
 CASES = sorted(BAD.glob("*.yaml"))
@@ -71,3 +73,54 @@ def test_real_process_prints_no_traceback(tmp_path):
     assert result.returncode == 2
     assert result.stderr.strip() == expected_error(path)
     assert "Traceback" not in result.stderr
+
+
+TIGER_TEXT = (BAD.parents[2] / "scenarios" / "tiger.yaml").read_text(encoding="utf-8")
+FRAGMENTS = [
+    "*",
+    "|",
+    ",",
+    "{",
+    "}",
+    "[",
+    "]",
+    ":",
+    " ",
+    "-",
+    "1.5",
+    "-1",
+    ".nan",
+    "x",
+    "\n",
+    "~",
+    "[]",
+    "{}",
+    "!!str",
+    "&a",
+    "*a",
+    "'",
+    "T",
+    "O",
+    "values",
+    "effect",
+]
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.integers(0, len(TIGER_TEXT)), st.integers(0, 6), st.sampled_from(FRAGMENTS)),
+        min_size=1,
+        max_size=3,
+    )
+)
+def test_a_mangled_scenario_fails_only_with_a_located_error(edits):
+    """Random edits of tiger.yaml compile or raise PomdpcError with a location, never else."""
+    text = TIGER_TEXT
+    for position, deleted, inserted in edits:
+        position = min(position, len(text))
+        text = text[:position] + inserted + text[position + deleted :]
+    try:
+        compile_text(text, "tiger.yaml")
+    except PomdpcError as err:
+        assert err.location is not None and err.location.file == "tiger.yaml"
