@@ -184,14 +184,18 @@ def parse_params(
     return node.to_python()
 
 
-def _space_for(table: str, field: str, spaces: ScenarioSpaces) -> FactoredSpace | None:
+def _field_space(field: str, table: str, spaces: ScenarioSpaces) -> FactoredSpace | None:
+    """The space an op field selects from (None: R has no columns)."""
+    if field == "actions":
+        return spaces.actions
     if field == "rows":
         return spaces.states
-    if table == "T":
-        return spaces.states
-    if table == "O":
-        return spaces.observations
-    return None  # R has no columns
+    return {"T": spaces.states, "O": spaces.observations}.get(table)
+
+
+def _optional_pattern(node: YamlNode, key: str, space: FactoredSpace) -> Pattern:
+    """The pattern under ``key``, or ``"*"`` when the key is left out."""
+    return parse_pattern(node[key], space, key) if key in node else WILDCARD
 
 
 def parse_op(node: YamlNode, spaces: ScenarioSpaces) -> Op:
@@ -222,16 +226,15 @@ def parse_op(node: YamlNode, spaces: ScenarioSpaces) -> Op:
             f"'{function}' does not apply to {table}",
             "it applies to " + " and ".join(spec.tables),
         )
-    fields: dict[str, Pattern] = {"actions": WILDCARD, "rows": WILDCARD, "cols": WILDCARD}
-    for field in fields:
-        if field not in node:
-            continue
-        space = spaces.actions if field == "actions" else _space_for(table, field, spaces)
+    fields: dict[str, Pattern] = {}
+    for field in ("actions", "rows", "cols"):
+        space = _field_space(field, table, spaces)
         if space is None:
-            if node[field].text != WILDCARD:
+            if field in node and node[field].text != WILDCARD:
                 raise node[field].error("R has no columns", "leave 'cols' out for R")
-            continue
-        fields[field] = parse_pattern(node[field], space, field)
+            fields[field] = WILDCARD
+        else:
+            fields[field] = _optional_pattern(node, field, space)
     params_node = node.get("params")
     if params_node is not None:
         params_node.check_keys(sorted(spec.params), f"the params of '{function}'")
@@ -270,14 +273,8 @@ def parse_rewards(node: YamlNode | None, spaces: ScenarioSpaces) -> list[Op]:
     ops = []
     for item in node.expect("sequence", "rewards").items():
         item.check_keys(REWARD_KEYS, "a reward", required=("value",))
-        actions = (
-            parse_pattern(item["actions"], spaces.actions, "actions")
-            if "actions" in item
-            else WILDCARD
-        )
-        states = (
-            parse_pattern(item["states"], spaces.states, "states") if "states" in item else WILDCARD
-        )
+        actions = _optional_pattern(item, "actions", spaces.actions)
+        states = _optional_pattern(item, "states", spaces.states)
         value = item["value"].as_number("reward value")
         ops.append(Op("add", "R", actions, states, WILDCARD, {"value": value}, item.location, {}))
     return ops
