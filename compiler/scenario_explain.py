@@ -81,16 +81,33 @@ def _entry(model: Model, table: str, names: Sequence[str]) -> tuple[int, int, in
     return action, row, _index(col_space, names[2], optional or "")
 
 
-def _origin_lines(origin: Mapping[str, Any]) -> list[str]:
+def _is_flat(value: Any) -> bool:
+    if isinstance(value, Mapping):
+        return False
+    if isinstance(value, list | tuple):
+        return all(not isinstance(v, Mapping | list | tuple) for v in value)
+    return True
+
+
+def _flat(value: Any) -> str:
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(str(v) for v in value) + "]"
+    return str(value)
+
+
+def _origin_lines(origin: Mapping[str, Any], indent: int = 6) -> list[str]:
+    """Upper-tier provenance, nested mappings indented, flat ones on one line each."""
+    pad = " " * indent
     lines = []
     for key, value in origin.items():
-        if isinstance(value, Mapping):
-            shown = ", ".join(f"{k}={v}" for k, v in value.items())
-        elif isinstance(value, list | tuple):
-            shown = ", ".join(str(v) for v in value)
+        if isinstance(value, Mapping) and value and all(map(_is_flat, value.values())):
+            lines.append(f"{pad}{key}: " + ", ".join(f"{k}={_flat(v)}" for k, v in value.items()))
+        elif isinstance(value, Mapping) and value:
+            lines += [f"{pad}{key}:", *_origin_lines(value, indent + 2)]
+        elif isinstance(value, Mapping):
+            lines.append(f"{pad}{key}: -")
         else:
-            shown = str(value)
-        lines.append(f"      {key}: {shown}")
+            lines.append(f"{pad}{key}: {_flat(value)}")
     return lines
 
 
