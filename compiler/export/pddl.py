@@ -21,11 +21,12 @@ Classical PDDL has neither noise nor partial observability, so what is written i
   shifted so the best action in the best state is free; ``(:metric minimize (total-cost))``.
 * **Initial state**: the most likely state of ``b0`` (ties to the lower index).
 * **Goal**: the states of a label (``goal=`` names it; by default the label ``goal`` if the
-  model has one, else its only label). A model without labels gets the states with maximal
-  reward ``max_a R(s, a)`` as goal. A goal that is one conjunction of atoms is written as
-  such; any other goal (a disjunction) is compiled away, since the ``pddl`` package refuses
-  disjunctive problem goals: zero-cost operators ``reach-goal--K``, one per case of the
-  disjunction, add the atom ``(reached-goal)``, which is then the goal.
+  model has one, else its only label). Otherwise (no labels, or several and none called
+  ``goal``, which also warns) the goal is the states with maximal reward ``max_a R(s, a)``.
+  A goal that is one conjunction of atoms is written as such; any other goal (a
+  disjunction) is compiled away, since the ``pddl`` package refuses disjunctive problem
+  goals: zero-cost operators ``reach-goal--K``, one per case of the disjunction, add the
+  atom ``(reached-goal)``, which is then the goal.
 
 The **PPDDL** version has one operator per (action, state) whose effect is
 ``(probabilistic p1 e1 p2 e2 ...)`` over the successors that change the state; the
@@ -53,6 +54,7 @@ from __future__ import annotations
 
 import itertools
 import os
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
@@ -60,7 +62,7 @@ from typing import Literal
 import numpy as np
 
 from ..atomic import atomic_text
-from ..errors import ValidationError, did_you_mean
+from ..errors import PomdpcWarning, ValidationError, did_you_mean
 from ..model import Model
 from .lexical import PDDL_NAMES, positional
 from .preflight import normalised
@@ -126,9 +128,13 @@ def goal_mask(model: Model, goal: str | None = None) -> np.ndarray:
         elif len(model.labels) == 1:
             goal = next(iter(model.labels))
         elif model.labels:
-            raise ValidationError(
-                f"the model has {len(model.labels)} labels; which one is the PDDL goal?",
-                hint="pass goal=<label>, one of " + ", ".join(sorted(model.labels)),
+            warnings.warn(
+                PomdpcWarning(
+                    f"the model has {len(model.labels)} labels and none is called 'goal'; "
+                    "the PDDL goal is the states with maximal reward",
+                    hint="pass goal=<label>, one of " + ", ".join(sorted(model.labels)),
+                ),
+                stacklevel=2,
             )
     if goal is None:
         best = model.R.max(axis=1)

@@ -132,32 +132,35 @@ class RddlExport:
 
 
 class _Names:
-    """Identifier and enum-value namespaces of one export."""
+    """The one namespace of an export: pyRDDLGym cannot tell an object (enum value) from a
+    pvariable of the same name, so identifiers and values must all differ."""
 
     def __init__(self) -> None:
-        self.identifiers: set[str] = set()
-        self.values: set[str] = set()
+        self.taken: set[str] = set()
 
     def identifier(self, name: str) -> str:
-        return RDDL_NAMES.unique([name], self.identifiers)[0]
+        return RDDL_NAMES.unique([name], self.taken)[0]
 
-    def fluent(self, name: str, values: Sequence[str]) -> Fluent:
-        ident = self.identifier(name)
+    def fluent(self, ident: str, values: Sequence[str]) -> Fluent:
+        """The fluent ``ident`` (already reserved) with its type and values."""
         type_name = self.identifier(ident + "_t")
         legal = [RDDL_NAMES.legal(v) for v in values]
-        # a value another type already uses gets this fluent's name in front
-        prefixed = [f"{ident}_{v}" if v in self.values else v for v in legal]
-        return Fluent(ident, type_name, tuple(RDDL_NAMES.unique(prefixed, self.values)))
+        # a value that is already a name gets its fluent's name in front
+        prefixed = [f"{ident}_{v}" if v in self.taken else v for v in legal]
+        return Fluent(ident, type_name, tuple(RDDL_NAMES.unique(prefixed, self.taken)))
 
 
 def _variable_name(space: FactoredSpace, default: str) -> str:
     return space.variables[0].name if space.is_flat else default
 
 
-def _fluents(names: _Names, space: FactoredSpace, factored: bool, joint: str) -> list[Fluent]:
+def _fluent_names(
+    names: _Names, space: FactoredSpace, factored: bool, joint: str
+) -> list[tuple[str, Sequence[str]]]:
+    """Reserve the fluent identifiers of a space; return them with their values."""
     if factored:
-        return [names.fluent(v.name, v.values) for v in space.variables]
-    return [names.fluent(_variable_name(space, joint), space.names())]
+        return [(names.identifier(v.name), v.values) for v in space.variables]
+    return [(names.identifier(_variable_name(space, joint)), space.names())]
 
 
 def _joint(space: FactoredSpace, factored: bool, variable: str) -> FactoredSpace:
@@ -347,9 +350,13 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     obs_factored, o_margs = _observations_factor(model)
     state_space = _joint(model.states, state_factored, "state")
     obs_space = _joint(model.observations, obs_factored, "observation")
-    states = _fluents(names, model.states, state_factored, "state")
-    observations = _fluents(names, model.observations, obs_factored, "observation")
-    action = names.fluent(_variable_name(model.actions, "action"), model.actions.names())
+    # every fluent name first, so that no enum value can take one
+    state_names = _fluent_names(names, model.states, state_factored, "state")
+    obs_names = _fluent_names(names, model.observations, obs_factored, "observation")
+    action_name = names.identifier(_variable_name(model.actions, "action"))
+    states = [names.fluent(ident, values) for ident, values in state_names]
+    observations = [names.fluent(ident, values) for ident, values in obs_names]
+    action = names.fluent(action_name, model.actions.names())
 
     parents = [*states, action]
     now = [f.name for f in states] + [action.name]

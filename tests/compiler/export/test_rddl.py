@@ -1,0 +1,165 @@
+"""RDDL export: pyRDDLGym parses and compiles the domain and instance, builds a POMDP
+environment and steps every action; factored models keep per-variable CPFs with their true
+parents; the b0 ``started`` step is reward-free and uninformative."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+import warnings
+
+import numpy as np
+import pytest
+
+from compiler.errors import ValidationError
+from compiler.export import rddl
+from compiler.model import Model
+from compiler.space import FactoredSpace
+from tests.compiler.export.export_cases import (
+    benchmark_files,
+    exportable,
+    load,
+    scenario_files,
+    tiger,
+    valve2,
+)
+
+pyRDDLGym = pytest.importorskip("pyRDDLGym", reason="pyRDDLGym is not installed")
+
+#: pyRDDLGym grounds every entry of a non-fluent table, so a joint (flat) model costs
+#: |S|^2 |A| ground variables to compile; above this the compile takes many seconds and
+#: benchmarks/exports.py covers the model instead (TagAvoid, fourth, RockSample_5_5, _5_7)
+DENSE_GROUNDING_LIMIT = 1_000_000
+
+
+def make_env(model: Model, tmp_path):
+    export = rddl.write(model, tmp_path / f"{model.name}_domain.rddl")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # pyRDDLGym's parser-table and renderer notices
+        env = pyRDDLGym.make(
+            str(tmp_path / f"{model.name}_domain.rddl"),
+            str(tmp_path / f"{model.name}_instance.rddl"),
+        )
+    return export, env
+
+
+def step_every_action(model: Model, export: rddl.RddlExport, env) -> None:
+    assert env.sampler.is_pomdp
+    observation, _ = env.reset(seed=0)
+    assert all(value is None for value in observation.values())
+    if export.started:
+        env.step(export.action_dict(0))
+    for a in range(model.num_actions):
+        before = export.state_index(env.state)
+        observation, reward, *_ = env.step(export.action_dict(a))
+        after = export.state_index(env.state)
+        assert model.T[a][before, after] > 0
+        assert model.O[a][after, export.observation_index(observation)] > 0
+        assert reward == pytest.approx(model.R[before, a])
+
+
+def grounding_size(model: Model) -> int:
+    return model.num_states**2 * model.num_actions
+
+
+MODEL_FILES = scenario_files() + [
+    p for p in benchmark_files() if grounding_size(load(p)) <= DENSE_GROUNDING_LIMIT
+]
+
+
+@pytest.mark.parametrize("model", [tiger(), valve2()], ids=["tiger", "valve2"])
+def test_pyrddlgym_builds_a_pomdp_and_steps_every_action(model, tmp_path):
+    export, env = make_env(model, tmp_path)
+    step_every_action(model, export, env)
+
+
+@pytest.mark.parametrize("path", MODEL_FILES, ids=[p.name for p in MODEL_FILES])
+def test_every_scenario_and_benchmark_compiles_in_pyrddlgym(path, tmp_path):
+    model = load(path)
+    if not exportable(model):
+        with pytest.raises(ValidationError, match="sums to 0.0, not 1"):
+            rddl.write(model, tmp_path / "refused_domain.rddl")
+        return
+    export, env = make_env(model, tmp_path)
+    step_every_action(model, export, env)
+
+
+def test_factored_model_keeps_true_parents(tmp_path):
+    export = rddl.build(valve2())
+    assert [f.name for f in export.states] == ["power", "valve"]
+    declared = dict(re.findall(r"(\w+)\(([\w, ]+)\) : \{ non-fluent", export.domain))
+    assert declared["TRANS_power"] == "power_t, act_t, power_t"  # power ignores the valve
+    assert declared["TRANS_valve"] == "power_t, valve_t, act_t, valve_t"
+    assert declared["OBS_sensor"] == "valve_t, act_t, sensor_t"  # reads valve' only
+    assert declared["REWARD"] == "valve_t, act_t"
+    assert "sensor = if (first)" in export.domain and "valve'" in export.domain
+
+
+def test_correlated_dynamics_fall_back_to_one_joint_fluent():
+    model = valve2()
+    swap = np.zeros((4, 4))
+    swap[:, [0, 3]] = 0.5  # power and valve move together: not a product of marginals
+    model.T[0] = swap
+    model = dataclasses.replace(model, T=model.T)
+    export = rddl.build(model)
+    assert [f.name for f in export.states] == ["state"]
+    assert export.states[0].values == ("off_ok", "off_leaking", "on_ok", "on_leaking")
+
+
+def test_point_b0_needs_no_started_flag(tmp_path):
+    model = tiger()
+    model.b0 = np.array([0.0, 1.0])
+    export, env = make_env(model, tmp_path)
+    assert not export.started and "started" not in export.domain
+    assert "init-state { state = @tiger_right; };" in export.instance
+    env.reset(seed=0)
+    assert env.state["state"] == "tiger_right"
+
+
+def test_started_step_samples_b0_silently(tmp_path):
+    """The first step pays nothing, always emits the first observation, and draws b0."""
+    model = tiger()
+    export, env = make_env(model, tmp_path)
+    starts = []
+    for seed in range(40):
+        env.reset(seed=seed)
+        observation, reward, *_ = env.step(export.action_dict(2))  # open-right
+        assert reward == 0.0
+        assert export.observation_index(observation) == 0
+        starts.append(export.state_index(env.state))
+    assert set(starts) == {0, 1}
+
+
+def test_names_are_mangled_and_unique_across_types():
+    export = rddl.build(tiger())
+    assert export.states[0].values == ("tiger_left", "tiger_right")
+    assert export.observations[0].values == ("observation_tiger_left", "observation_tiger_right")
+    assert export.action.values == ("listen", "open_left", "open_right")
+
+
+def test_numbers_are_written_without_exponents(tmp_path):
+    model = tiger()
+    tiny = 1e-12
+    model.O[0] = model.O[0].multiply(0) + np.array([[1 - tiny, tiny], [tiny, 1 - tiny]])
+    model = dataclasses.replace(model, O=model.O)
+    export, env = make_env(model, tmp_path)
+    assert "0.000000000001" in export.instance
+    step_every_action(model, export, env)
+
+
+def test_single_valued_spaces_and_constant_reward(tmp_path):
+    states = FactoredSpace.flat(["a", "b"])
+    model = Model(
+        states,
+        FactoredSpace.flat(["wait"], "action"),
+        FactoredSpace.flat(["nothing"], "observation"),
+        [np.array([[0.5, 0.5], [0.0, 1.0]])],
+        [np.ones((2, 1))],
+        np.full((2, 1), -1.0),
+        [1.0, 0.0],
+        0.9,
+        name="single",
+    )
+    export, env = make_env(model, tmp_path)
+    assert "REWARD = -1.0;" in export.instance
+    step_every_action(model, export, env)
