@@ -3,8 +3,10 @@
 Each row compiles one scenario YAML file with :func:`compiler.scenario.compile_file` in a
 fresh subprocess (so peak memory is that compile's alone, not the largest so far) and
 reports the wall time of loading + checking the YAML and of compiling the ops, the peak
-resident memory (``ru_maxrss``, which includes the ~100 MB of the interpreter, numpy and
-scipy themselves) and the non-zeros of T and O.
+resident memory (``ru_maxrss``, which includes the ~50 MB of the interpreter, numpy and
+scipy themselves; "above imports" subtracts what the process held before loading the
+scenario) and the non-zeros of T and O. Memory per non-zero staying flat while |S| grows
+a thousandfold is the evidence that nothing |S| x |S| is ever built.
 
 Rows come from *row sources*: functions in :data:`ROW_SOURCES` returning ``(label, path)``
 pairs. The built-in source generates factored scenarios of ``n`` ordered variables of 10
@@ -113,6 +115,7 @@ def measure_one(path: str) -> dict:
     """Compile one scenario in this process; return times, peak memory and sizes."""
     from compiler.scenario import compile_scenario, load_scenario
 
+    baseline_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     start = time.perf_counter()
     scenario = load_scenario(path)
     loaded = time.perf_counter()
@@ -128,6 +131,7 @@ def measure_one(path: str) -> dict:
         "load_s": loaded - start,
         "compile_s": done - loaded,
         "peak_mb": peak_kb / 1024,
+        "baseline_mb": baseline_kb / 1024,
     }
 
 
@@ -148,17 +152,21 @@ def measure_in_subprocess(path: Path) -> dict:
 def table(rows: Iterable[tuple[str, dict]]) -> str:
     """A markdown table of the measurements."""
     head = (
-        "| scenario | states | actions | nnz T | nnz O | load s | compile s | peak MB |\n"
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
+        "| scenario | states | actions | nnz T | nnz O | load s | compile s | peak MB "
+        "| above imports MB | bytes / nnz |\n"
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"
     )
     lines = [head]
     for label, m in rows:
         if "error" in m:
-            lines.append(f"| {label} | error: {m['error']} |||||||")
+            lines.append(f"| {label} | error: {m['error']} |||||||||")
             continue
+        above = m["peak_mb"] - m["baseline_mb"]
+        per_nnz = above * 2**20 / max(m["nnz_T"] + m["nnz_O"], 1)
         lines.append(
             f"| {label} | {m['states']} | {m['actions']} | {m['nnz_T']} | {m['nnz_O']} | "
-            f"{m['load_s']:.2f} | {m['compile_s']:.2f} | {m['peak_mb']:.0f} |"
+            f"{m['load_s']:.2f} | {m['compile_s']:.2f} | {m['peak_mb']:.0f} | {above:.0f} | "
+            f"{per_nnz:.0f} |"
         )
     return "\n".join(lines)
 
