@@ -5,10 +5,15 @@ import types
 
 import numpy as np
 import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from compiler.errors import ScenarioError
 from compiler.lower import Op
 from compiler.scenario import compile_file, compile_text, load_scenario, scenario_from_node
+from compiler.scenario_ops import parse_pattern
+from compiler.space import FactoredSpace, Variable
 from compiler.validate import check_model, errors
 from compiler.yaml_lines import parse_yaml
 from tests.conftest import BENCHMARK_MODELS, PROJECT, needs_shared
@@ -211,3 +216,61 @@ def test_rules_are_expanded_by_the_upper_tier_before_the_ops(monkeypatch):
 def test_load_scenario_builds_no_matrices():
     s = load_scenario(TIGER)
     assert s.name == "tiger" and len(s.ops) == 8
+
+
+# -- patterns written in YAML select what brute force selects ---------------------------------
+@st.composite
+def space_and_pattern(draw):
+    sizes = draw(st.lists(st.integers(1, 3), min_size=1, max_size=3))
+    space = FactoredSpace(
+        Variable(f"x{k}", tuple(f"v{k}{i}" for i in range(n))) for k, n in enumerate(sizes)
+    )
+
+    def one():
+        chosen = {}
+        for variable in space.variables:
+            pick = draw(st.sampled_from(["skip", "*", "one", "some"]))
+            if pick == "*":
+                chosen[variable.name] = "*"
+            elif pick == "one":
+                chosen[variable.name] = draw(st.sampled_from(variable.values))
+            elif pick == "some":
+                values = draw(st.lists(st.sampled_from(variable.values), min_size=1, unique=True))
+                chosen[variable.name] = values
+        if draw(st.booleans()):
+            return chosen  # mapping form
+        parts = []
+        for variable in space.variables:
+            value = chosen.get(variable.name, "*")
+            parts.append(",".join(value) if isinstance(value, list) else value)
+        return "|".join(parts) if len(parts) > 1 else parts[0]
+
+    patterns = draw(st.lists(st.builds(one), min_size=1, max_size=3))
+    return space, (patterns if len(patterns) > 1 else patterns[0])
+
+
+def brute_force(space, pattern):
+    if isinstance(pattern, list):
+        return sorted(set().union(*(brute_force(space, p) for p in pattern)))
+    if isinstance(pattern, str):
+        parts = pattern.split("|") if len(space.variables) > 1 else [pattern]
+        pattern = dict(zip([v.name for v in space.variables], parts, strict=True))
+    selected = []
+    for index in range(space.size):
+        values = space.values_of(index)
+        ok = True
+        for name, allowed in pattern.items():
+            allowed = allowed if isinstance(allowed, list) else allowed.split(",")
+            ok &= allowed == ["*"] or values[name] in allowed
+        if ok:
+            selected.append(index)
+    return selected
+
+
+@settings(max_examples=100, deadline=None)
+@given(space_and_pattern())
+def test_yaml_patterns_select_what_brute_force_selects(case):
+    space, pattern = case
+    node = parse_yaml(yaml.safe_dump(pattern))
+    parsed = parse_pattern(node, space, "rows")
+    assert space.select(parsed).tolist() == brute_force(space, pattern)
