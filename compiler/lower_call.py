@@ -280,6 +280,14 @@ def variable_matrix(
     a row whose window holds no value index is all zero), a nested list, or
     ``{row_value: {col_value: x}}`` / ``{row_value: [x, ...]}`` (missing entries are 0).
     ``"uniform"`` and ``gaussian`` rows are normalised when ``normalize_kernels``.
+
+    Examples
+    --------
+    >>> door = Variable("door", ("open", "closed"))
+    >>> spec = {"open": {"open": 0.9, "closed": 0.1}, "closed": [0.0, 1.0]}
+    >>> variable_matrix(spec, door, door, None, "factor", normalize_kernels=True).toarray()
+    array([[0.9, 0.1],
+           [0. , 1. ]])
     """
     shape = (rows.size, cols.size)
     if isinstance(spec, str):

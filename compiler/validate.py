@@ -166,7 +166,7 @@ def check_model(
                 "discount is 1 (undiscounted); point-based solvers need a discount below 1",
             )
         )
-    if reachability and not any(d.severity == "error" for d in found):
+    if reachability:
         found += _check_reachability(model, max_reports)
     return sorted(found, key=lambda d: d.severity != "error")
 
