@@ -66,7 +66,7 @@ from .errors import Location, ScenarioError, did_you_mean
 from .lower_call import OpCall, op_error
 from .lower_functions import FUNCTIONS
 from .lower_table import SparseTable
-from .model import Model, Sense, label_masks
+from .model import Model, Sense
 from .space import FactoredSpace, Pattern, PatternError
 
 TABLES = ("T", "O", "R")
@@ -370,10 +370,11 @@ def initial_belief(states: FactoredSpace, spec: Any) -> np.ndarray:
     Parameters
     ----------
     states : FactoredSpace
-    spec : array_like, Pattern or mapping
-        A length-``|S|`` array; a pattern (``"*"``, ``"Hall|*"``, ``{"door": "open"}``):
-        uniform over the states it selects; or ``{variable: {value: p}}`` (every value a
-        mapping): independent marginals, unlisted variables uniform.
+    spec : array_like, Pattern, list of names or mapping
+        A length-``|S|`` array of probabilities; a pattern (``"*"``, ``"Hall|*"``,
+        ``{"door": "open"}``) or a list of state names: uniform over the states selected;
+        or ``{variable: {value: p}}`` (every value a mapping): independent marginals,
+        unlisted variables uniform.
 
     Returns
     -------
@@ -386,6 +387,8 @@ def initial_belief(states: FactoredSpace, spec: Any) -> np.ndarray:
     [0.5, 0.5, 0.0]
     >>> initial_belief(S, {"state": {"c": 1.0}}).tolist()
     [0.0, 0.0, 1.0]
+    >>> initial_belief(S, [1, 0, 0]).tolist(), initial_belief(S, ["c", "a"]).tolist()
+    ([1.0, 0.0, 0.0], [0.5, 0.0, 0.5])
     """
     if isinstance(spec, Mapping) and spec and all(isinstance(v, Mapping) for v in spec.values()):
         belief = np.ones(1)
@@ -403,13 +406,17 @@ def initial_belief(states: FactoredSpace, spec: Any) -> np.ndarray:
                 f"unknown variable '{name}'", did_you_mean(name, [v.name for v in states.variables])
             )
         return belief
-    if isinstance(spec, np.ndarray) or (
-        isinstance(spec, Sequence)
-        and not isinstance(spec, str)
-        and spec
-        and not isinstance(spec[0], int | np.integer)
-    ):
-        return np.asarray(spec, dtype=np.float64).reshape(states.size)
+    if isinstance(spec, Sequence | np.ndarray) and not isinstance(spec, str):
+        if len(spec) and all(isinstance(x, str) for x in spec):  # state names
+            selected = np.unique([states.index(name) for name in spec])
+            belief = np.zeros(states.size)
+            belief[selected] = 1.0 / selected.size
+            return belief
+        # numbers are always probabilities (never flat indices: [1, 0] means "state 0")
+        belief = np.asarray(spec, dtype=np.float64).ravel()
+        if belief.size != states.size:
+            raise ValueError(f"{belief.size} probabilities given for {states.size} states")
+        return belief
     selected = states.select(spec)
     belief = np.zeros(states.size)
     belief[selected] = 1.0 / selected.size
@@ -472,19 +479,13 @@ def compile_ops(
     ([[0.85, 0.15], [0.15, 0.85]], [-1.0, -1.0], [0.5, 0.5])
     """
     result = apply_ops(states, ops, actions=actions, observations=observations)
-    try:
-        belief = initial_belief(states, b0)
-        masks = {
-            key: (np.asarray(value, dtype=bool) if _is_mask(value, states) else None)
-            for key, value in (labels or {}).items()
-        }
-        masks.update(
-            label_masks(states, {k: v for k, v in (labels or {}).items() if masks[k] is None})
-        )
-    except PatternError as exc:
-        raise ScenarioError(exc.message, None, exc.hint or None) from None
-    except ValueError as exc:
-        raise ScenarioError(f"initial belief: {exc}") from None
+    belief = _read("initial belief", lambda: initial_belief(states, b0))
+    masks = {}
+    for key, value in (labels or {}).items():
+        if _is_mask(value, states):
+            masks[key] = np.asarray(value, dtype=bool)
+        else:
+            masks[key] = _read(f"label '{key}'", lambda value=value: states.mask(value))
     return Model(
         states=states,
         actions=actions,
@@ -500,6 +501,16 @@ def compile_ops(
         provenance=result.provenance,
         metadata=dict(metadata or {}),
     )
+
+
+def _read(what: str, read: Callable[[], Any]) -> Any:
+    """``read()``, with pattern and value mistakes reported as ScenarioErrors about ``what``."""
+    try:
+        return read()
+    except PatternError as exc:
+        raise ScenarioError(f"{what}: {exc.message}", None, exc.hint or None) from None
+    except ValueError as exc:
+        raise ScenarioError(f"{what}: {exc}") from None
 
 
 def _is_mask(value: Any, states: FactoredSpace) -> bool:
