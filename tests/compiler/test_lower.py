@@ -298,3 +298,13 @@ def test_bad_ops_raise_located_errors(op, message):
     text = str(info.value)
     assert text.startswith("s.yaml:4:9: error: op #0")
     assert message in text
+
+
+def test_initial_belief_forms_and_mistakes():
+    S = FactoredSpace.flat(["a", "b", "c"])
+    assert initial_belief(S, [1, 0, 0]).tolist() == [1.0, 0.0, 0.0]  # numbers: probabilities
+    assert initial_belief(S, ["c", "a"]).tolist() == [0.5, 0.0, 0.5]  # names: uniform
+    with pytest.raises(ScenarioError, match="initial belief: 2 probabilities given for 3"):
+        compile_ops(S, S, S, [], b0=[0.5, 0.5], discount=0.9)
+    with pytest.raises(ScenarioError, match="label 'x': unknown value 'e'"):
+        compile_ops(S, S, S, [], b0="*", discount=0.9, labels={"x": "e"})
