@@ -13,13 +13,13 @@ Fetch0:
 
 Deliver0:
   class: Deliver
-  source: "assumption: +20 for a correct delivery, -20 for a wrong one (mission goal, seed 002 IV.E)"
+  source: "assumption: +60 for a correct delivery, -40 for a wrong one: the primary mission goal dominates the interaction costs (seed 002 IV.E)"
   parameters:
     action: deliver_left
     goal: DestLeft
     wrong: [DestRight]
-    reward: 20.0
-    penalty: 20.0
+    reward: 60.0
+    penalty: 40.0
     cost: 1.0
 
 Deliver1:

@@ -25,6 +25,21 @@ SpeechRecognition1:
   source: "seed 002 IV.C and [17]: phonetic distance correlates with word confusion; sharpness 4 assumed"
   parameters: {confusionTable: ""}
 
+SpeechSilence0:
+  class: ConstantPercept
+  comment: When the robot asks nothing, nobody answers; the recogniser reports silence.
+  source: "modelling choice: no utterance is expected after non-dialog actions"
+  parameters:
+    variable: dialog
+    percept: NoDialog
+    actions: [idle, fetch_cup, deliver_left, deliver_right, return]
+
+OutOfView0:
+  class: ConstantPercept
+  comment: Away from the guest area the camera sees nobody (rules name the places).
+  source: "modelling choice: the person is visible only from the guest area"
+  parameters: {variable: activity, percept: Absent}
+
 ActivityRecognition0:
   class: ActivityRecognition
   comment: VooDoo body tracking + SVM activity classification.
@@ -41,3 +56,4 @@ ActivityRecognition0:
       PointRight: {Facing: 1.0}
       Passing: {Facing: 1.0}
     alpha: 1.0
+    floor: 0.0

@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 #: Metric kinds a perception block may name in a template (``{kind: {...}}``).
-METRIC_KINDS = ("speech", "activity", "accuracy", "matrix")
+METRIC_KINDS = ("speech", "activity", "accuracy", "constant", "matrix")
 
 
 class MetricError(ValueError):
@@ -258,6 +258,24 @@ def accuracy_metric(size: int, accuracy: float) -> np.ndarray:
     return m
 
 
+def constant_metric(values: Sequence[str], percept: str) -> np.ndarray:
+    """Every value is perceived as ``percept`` (silence when nobody speaks, nobody in view).
+
+    Such a percept carries no information, like a uniform one, but has one outcome instead
+    of ``n``, which keeps the solvers' observation branching small.
+
+    Examples
+    --------
+    >>> constant_metric(["quiet", "hello"], "quiet").tolist()
+    [[1.0, 0.0], [1.0, 0.0]]
+    """
+    if percept not in values:
+        raise MetricError(f"constant percept '{percept}' is not one of {list(values)}")
+    m = np.zeros((len(values), len(values)))
+    m[:, list(values).index(percept)] = 1.0
+    return m
+
+
 def observation_rows(metric: np.ndarray) -> np.ndarray:
     """``O(i, j) = m(i, j) / sum_j m(i, j)`` (seed 002, IV.C).
 
@@ -282,7 +300,7 @@ def metric_from_spec(spec: Mapping[str, Any], values: Sequence[str], base_dir: P
         One key of :data:`METRIC_KINDS`: ``speech: {utterances, confusion, sharpness,
         floor}`` (``confusion`` a YAML file relative to ``base_dir``, or ``""`` for the
         phonetic metric), ``activity: {features, margins, defaultMargin, alpha, floor}``,
-        ``accuracy: p`` or ``matrix: [[...]]``.
+        ``accuracy: p``, ``constant: VALUE`` or ``matrix: [[...]]``.
     values : sequence of str
         The values of the perceived variable, in order.
     base_dir : Path
@@ -304,6 +322,8 @@ def metric_from_spec(spec: Mapping[str, Any], values: Sequence[str], base_dir: P
         return accuracy_metric(len(values), float(body))
     if kind == "matrix":
         return np.asarray(body, dtype=np.float64)
+    if kind == "constant":
+        return constant_metric(values, str(body))
     if kind == "speech":
         return _speech_from_spec(body, values, base_dir)
     if kind == "activity":

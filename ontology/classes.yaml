@@ -262,6 +262,17 @@ ActivityRecognition:
         metrics:
           $variable: {activity: {features: $features, margins: $margins, defaultMargin: $defaultMargin, alpha: $alpha, floor: $floor}}
 
+ConstantPercept:
+  parent: Perception
+  comment: >-
+    A modality that yields one fixed percept under the given actions or places: the speech
+    recogniser hears silence when the robot asked nothing, the camera sees nobody when the
+    person is out of view. As uninformative as a uniform percept, with one outcome only.
+  parameters:
+    percept: {type: name, doc: the value always perceived}
+  ops:
+    - {function: similarity, table: O, actions: $actions, params: {metrics: {$variable: {constant: $percept}}}}
+
 HumanBehaviour:
   parent: BuildingBlock
   comment: >-

@@ -61,5 +61,12 @@ rules:
   # -- perception: one metric per modality, combined into the product observation model --
   - [Localisation0]
   - [SpeechRecognition0]       # confusion table (experimentally acquired, seed 002 IV.C)
+  - [SpeechSilence0]           # after non-dialog actions the recogniser hears silence
   - [ActivityRecognition0, LabRegC]   # the person is visible from the waiting position
   - [ActivityRecognition0, LabRegB]   # ... and from the hand-over spot
+  - [OutOfView0, Base]                # ... and from nowhere else
+  - [OutOfView0, LabRegA]
+  - [OutOfView0, Kitchen]
+  - [OutOfView0, Corridor]
+  - [OutOfView0, TableLeft]
+  - [OutOfView0, TableRight]
