@@ -3,32 +3,38 @@
 Classical PDDL has neither noise nor partial observability, so what is written is an
 *abstraction* of the underlying MDP (observations are dropped):
 
-* **Atoms**: one nullary predicate per (state variable, value), e.g. ``(power-on)``,
-  ``(valve-leaking)``; exactly one per variable holds. PDDL is case-insensitive, so names
-  are folded to lower case and made unique afterwards (:data:`lexical.PDDL_NAMES`).
-* **Operators** are ground, one per (action, state) with the state's atoms as precondition
-  and the changed variables as effect (delete the old value, add the new). The
-  **determinisation** (``determinisation=``) is either
+* **Atoms**: one typed predicate per state variable, ``(power ?v - power-value)``, whose
+  objects are the variable's values (``(power on)``, ``(valve leaking)``); exactly one per
+  variable holds. PDDL is case-insensitive, so every name is folded to lower case and made
+  unique afterwards, across predicates, types, objects and actions
+  (:data:`lexical.PDDL_NAMES`).
+* **Operators** are lifted, one per model action, over the current values ``?x1 ..`` and
+  the next values ``?y1 ..``: precondition ``(and (power ?x1) (valve ?x2) (succ-act ?x1 ?x2
+  ?y1 ?y2))``, effect: delete the old values, add the new ones. The transitions live in the
+  problem as static facts ``(succ-act ..)``, so the files stay O(nnz T) and planners ground
+  exactly the transitions that exist. The **determinisation** (``determinisation=``) picks
+  those facts:
 
-  - ``"all-outcomes"`` (default, as in FF-Replan): one operator per possible successor,
-    ``ACTION--sS--oK`` for the K-th most likely successor of state S; every state reachable
-    in the POMDP stays reachable in the abstraction, or
-  - ``"most-likely"``: only the most likely successor, ``ACTION--sS`` (ties go to the lower
-    state index).
+  - ``"all-outcomes"`` (default, as in FF-Replan): every possible successor, so every state
+    reachable in the POMDP stays reachable in the abstraction, or
+  - ``"most-likely"``: only the most likely successor (ties go to the lower state index).
 
   Outcomes that leave the state unchanged are dropped (they cannot help reach a goal).
 * **Costs** (``:action-costs``): ``c(s, a) = max R - R(s, a) >= 0``, i.e. the negated reward
-  shifted so the best action in the best state is free; ``(:metric minimize (total-cost))``.
+  shifted so the best action in the best state is free, as static functions
+  ``(= (cost-act on ok) 5.0)`` and ``(increase (total-cost) (cost-act ?x1 ?x2))``;
+  ``(:metric minimize (total-cost))``.
 * **Initial state**: the most likely state of ``b0`` (ties to the lower index).
 * **Goal**: the states of a label (``goal=`` names it; by default the label ``goal`` if the
   model has one, else its only label). Otherwise (no labels, or several and none called
   ``goal``, which also warns) the goal is the states with maximal reward ``max_a R(s, a)``.
-  A goal that is one conjunction of atoms is written as such; any other goal (a
-  disjunction) is compiled away, since the ``pddl`` package refuses disjunctive problem
-  goals: zero-cost operators ``reach-goal--K``, one per case of the disjunction, add the
-  atom ``(reached-goal)``, which is then the goal.
+  A goal that is one conjunction of atoms (a product of single values) is written as such;
+  any other goal is a disjunction, which the ``pddl`` package refuses in a problem, so it is
+  compiled away: static facts ``(goal-state ..)`` name the goal states and a zero-cost
+  operator ``reach-goal`` adds ``(reached-goal)``, which is then the goal.
 
-The **PPDDL** version has one operator per (action, state) whose effect is
+The **PPDDL** version is ground (pypddl cannot take probabilities from facts): one operator
+``ACTION--sS`` per (action, state) whose effect is
 ``(probabilistic p1 e1 p2 e2 ...)`` over the successors that change the state; the
 self-loop's mass is PPDDL's implicit "no change". Costs use ``:action-costs`` as well
 (``pypddl`` refuses ``:rewards``), and the probabilities are nudged down in the last bit
@@ -45,14 +51,13 @@ Examples
 ...           [[0, -5], [-10, -5]], b0=[0.8, 0.2], discount=0.95, name="valve")
 >>> texts = build(m)
 >>> [line.strip() for line in texts.domain.splitlines() if "(:action" in line]
-['(:action wait--s0--o1', '(:action repair--s1--o1']
->>> texts.problem.splitlines()[-3].strip()
-'(:goal (state-ok))'
+['(:action wait', '(:action repair']
+>>> [line.strip() for line in texts.problem.splitlines() if "succ-" in line or "goal" in line]
+['(succ-wait ok leaking)', '(succ-repair leaking ok)', '(:goal (state ok))']
 """
 
 from __future__ import annotations
 
-import itertools
 import os
 import warnings
 from dataclasses import dataclass
@@ -150,63 +155,82 @@ def goal_mask(model: Model, goal: str | None = None) -> np.ndarray:
     return mask
 
 
-def _atoms(model: Model) -> list[list[str]]:
-    taken: set[str] = set()
-    return [
-        PDDL_NAMES.unique([f"{v.name}-{value}" for value in v.values], taken)
-        for v in model.states.variables
-    ]
+class _Vocabulary:
+    """Every PDDL name of one export, in one case-insensitive namespace."""
+
+    def __init__(self, model: Model):
+        taken = set(PDDL_NAMES.reserved)
+        variables = model.states.variables
+        self.predicates = PDDL_NAMES.unique([v.name for v in variables], taken)
+        self.types = PDDL_NAMES.unique([f"{p}-value" for p in self.predicates], taken)
+        self.actions = PDDL_NAMES.unique(model.actions.names(), taken)
+        self.successor = PDDL_NAMES.unique([f"succ-{a}" for a in self.actions], taken)
+        self.cost = PDDL_NAMES.unique([f"cost-{a}" for a in self.actions], taken)
+        self.goal_state, self.reached, self.reach = PDDL_NAMES.unique(
+            ["goal-state", "reached-goal", "reach-goal"], taken
+        )
+        self.objects: list[list[str]] = []
+        for v, pred in zip(variables, self.predicates, strict=True):
+            legal = [PDDL_NAMES.legal(value) for value in v.values]
+            prefixed = [f"{pred}-{x}" if x in taken else x for x in legal]
+            self.objects.append(PDDL_NAMES.unique(prefixed, taken))
+        #: atoms[i][v]: "predicate object" of variable i having value v
+        self.atoms = [
+            [f"{pred} {obj}" for obj in objs]
+            for pred, objs in zip(self.predicates, self.objects, strict=True)
+        ]
+
+    def parameters(self, prefix: str) -> str:
+        return " ".join(f"?{prefix}{i + 1} - {t}" for i, t in enumerate(self.types))
+
+    def arguments(self, prefix: str) -> str:
+        return " ".join(f"?{prefix}{i + 1}" for i in range(len(self.types)))
 
 
 class _StateText:
     """Atoms, preconditions and effects of flat states (digits decoded once)."""
 
-    def __init__(self, model: Model, atoms: list[list[str]]):
-        self.atoms = atoms
+    def __init__(self, model: Model, words: _Vocabulary):
+        self.words = words
         self.all_digits = model.states.decode(np.arange(model.num_states)).tolist()
         self._conjunctions: dict[int, str] = {}
 
-    def digits(self, states: np.ndarray) -> np.ndarray:
-        return np.array([self.all_digits[s] for s in np.asarray(states).tolist()])
+    def objects(self, s: int) -> str:
+        """The value objects of state ``s``, space-separated (arguments of a fact)."""
+        return " ".join(self.words.objects[i][d] for i, d in enumerate(self.all_digits[s]))
 
     def conjunction(self, s: int) -> str:
         if s not in self._conjunctions:
-            parts = [f"({self.atoms[i][d]})" for i, d in enumerate(self.all_digits[s])]
+            parts = [f"({self.words.atoms[i][d]})" for i, d in enumerate(self.all_digits[s])]
             self._conjunctions[s] = parts[0] if len(parts) == 1 else f"(and {' '.join(parts)})"
         return self._conjunctions[s]
 
     def change(self, s: int, t: int) -> list[str]:
         """The literals that turn state ``s`` into state ``t``."""
-        parts = []
-        for i, (d_old, d_new) in enumerate(
-            zip(self.all_digits[s], self.all_digits[t], strict=True)
-        ):
-            if d_old != d_new:
-                parts += [f"(not ({self.atoms[i][d_old]}))", f"({self.atoms[i][d_new]})"]
+        atoms, parts = self.words.atoms, []
+        for i, (old, new) in enumerate(zip(self.all_digits[s], self.all_digits[t], strict=True)):
+            if old != new:
+                parts += [f"(not ({atoms[i][old]}))", f"({atoms[i][new]})"]
         return parts
 
 
-def _goal_cases(states: _StateText, mask: np.ndarray) -> list[list[str]]:
-    """The goal as a disjunction of conjunctions of atoms (one case per list).
-
-    A goal that is a product of per-variable value sets gives one case per combination of
-    the constrained variables' values (a single case if each has one value); any other goal
-    gives one case per goal state.
-    """
+def _single_goal(states: _StateText, mask: np.ndarray) -> str | None:
+    """The goal as one conjunction if it is a product of single values (or everything)."""
     chosen = np.flatnonzero(mask)
-    digits = states.digits(chosen)
+    digits = np.array([states.all_digits[s] for s in chosen.tolist()])
     value_sets = [np.unique(digits[:, i]).tolist() for i in range(digits.shape[1])]
+    sizes = [len(objs) for objs in states.words.objects]
+    if any(1 < len(v) < k for v, k in zip(value_sets, sizes, strict=True)):
+        return None
     if int(np.prod([len(v) for v in value_sets])) != len(chosen):
-        return [[states.atoms[i][d] for i, d in enumerate(states.all_digits[s])] for s in chosen]
-    constrained = [i for i, v in enumerate(value_sets) if len(v) < len(states.atoms[i])]
-    combos = itertools.product(*(value_sets[i] for i in constrained))
-    return [
-        [states.atoms[i][d] for i, d in zip(constrained, combo, strict=True)] for combo in combos
+        return None
+    parts = [
+        f"({states.words.atoms[i][v[0]]})"
+        for i, (v, k) in enumerate(zip(value_sets, sizes, strict=True))
+        if len(v) == 1 < k
     ]
-
-
-def _conjunction(atoms: list[str]) -> str:
-    parts = [f"({a})" for a in atoms]
+    if not parts:
+        return "(and)"
     return parts[0] if len(parts) == 1 else f"(and {' '.join(parts)})"
 
 
@@ -215,17 +239,10 @@ def _costs(model: Model) -> np.ndarray:
 
 
 def _ranked(successors: np.ndarray, probs: np.ndarray, s: int) -> tuple[list[int], list[float]]:
-    """Successors of one (a, s) row, most likely first (ties: lower index), and the first one.
-
-    Returns the ranked successors other than ``s`` with their probabilities.
-    """
+    """Successors of one (a, s) row other than ``s``, most likely first (ties: lower index)."""
     order = np.lexsort((successors, -probs))
     kept = [(int(successors[k]), float(probs[k])) for k in order.tolist() if successors[k] != s]
     return [t for t, _ in kept], [p for _, p in kept]
-
-
-def _most_likely(successors: np.ndarray, probs: np.ndarray) -> int:
-    return int(successors[np.lexsort((successors, -probs))[0]])
 
 
 def _subunit(probs: list[float]) -> list[float]:
@@ -237,31 +254,84 @@ def _subunit(probs: list[float]) -> list[float]:
     return values
 
 
-def _cost_effect(cost: float) -> str:
-    return f"(increase (total-cost) {positional(cost)})"
-
-
-def _operator(name: str, precondition: str, effects: list[str]) -> str:
+def _operator(name: str, parameters: str, precondition: str, effects: list[str]) -> str:
     return (
-        f"  (:action {name}\n    :parameters ()\n    :precondition {precondition}\n"
+        f"  (:action {name}\n    :parameters ({parameters})\n    :precondition {precondition}\n"
         f"    :effect (and {' '.join(effects)}))\n"
     )
 
 
-def _domain(name: str, requirements: list[str], atoms: list[list[str]], operators: list[str]):
-    predicates = " ".join(f"({a})" for row in atoms for a in row)
-    return (
-        f"(define (domain {name})\n"
-        f"  (:requirements {' '.join(requirements)})\n"
-        f"  (:predicates {predicates})\n"
-        "  (:functions (total-cost) - number)\n" + "".join(operators) + ")\n"
+def _lifted_operators(words: _Vocabulary, with_goal: bool) -> list[str]:
+    now, nxt = words.arguments("x"), words.arguments("y")
+    holds = " ".join(f"({p} ?x{i + 1})" for i, p in enumerate(words.predicates))
+    moves = []
+    for i, p in enumerate(words.predicates):
+        moves += [f"(not ({p} ?x{i + 1}))", f"({p} ?y{i + 1})"]
+    parameters = f"{words.parameters('x')} {words.parameters('y')}"
+    operators = [
+        _operator(
+            action,
+            parameters,
+            f"(and {holds} ({succ} {now} {nxt}))",
+            [*moves, f"(increase (total-cost) ({cost} {now}))"],
+        )
+        for action, succ, cost in zip(words.actions, words.successor, words.cost, strict=True)
+    ]
+    if with_goal:
+        operators.append(_reach_goal(words))
+    return operators
+
+
+def _reach_goal(words: _Vocabulary) -> str:
+    holds = " ".join(f"({p} ?x{i + 1})" for i, p in enumerate(words.predicates))
+    return _operator(
+        words.reach,
+        words.parameters("x"),
+        f"(and {holds} ({words.goal_state} {words.arguments('x')}))",
+        [f"({words.reached})"],
     )
 
 
-def _problem(domain: str, init: str, goal: str) -> str:
+def _typed_objects(words: _Vocabulary) -> str:
+    return " ".join(
+        f"{' '.join(objs)} - {t}" for objs, t in zip(words.objects, words.types, strict=True)
+    )
+
+
+def _domain(
+    name: str,
+    requirements: list[str],
+    words: _Vocabulary,
+    lifted: bool,
+    goal: bool,
+    operators: list[str],
+) -> str:
+    """A domain; a ground one (not ``lifted``) names the values, so declares them constants."""
+    predicates = [f"({p} ?x - {t})" for p, t in zip(words.predicates, words.types, strict=True)]
+    functions = ["(total-cost) - number"]
+    now, nxt = words.parameters("x"), words.parameters("y")
+    if lifted:
+        predicates += [f"({succ} {now} {nxt})" for succ in words.successor]
+        functions += [f"({cost} {now}) - number" for cost in words.cost]
+    if goal:
+        predicates += [f"({words.goal_state} {now})", f"({words.reached})"]
+    constants = "" if lifted else f"  (:constants {_typed_objects(words)})\n"
+    listed = "\n".join(f"    {p}" for p in predicates)
     return (
-        f"(define (problem {domain}-problem)\n  (:domain {domain})\n"
-        f"  (:init {init} (= (total-cost) 0))\n  (:goal {goal})\n"
+        f"(define (domain {name})\n"
+        f"  (:requirements {' '.join(requirements)})\n"
+        f"  (:types {' '.join(words.types)})\n{constants}"
+        f"  (:predicates\n{listed})\n"
+        f"  (:functions {' '.join(functions)})\n" + "".join(operators) + ")\n"
+    )
+
+
+def _problem(name: str, words: _Vocabulary, init: list[str], goal: str, objects: bool) -> str:
+    declared = f"  (:objects {_typed_objects(words)})\n" if objects else ""
+    facts = "".join(f"    {fact}\n" for fact in init)
+    return (
+        f"(define (problem {name}-problem)\n  (:domain {name})\n{declared}"
+        f"  (:init\n{facts}    (= (total-cost) 0))\n  (:goal {goal})\n"
         "  (:metric minimize (total-cost))\n)\n"
     )
 
@@ -299,71 +369,78 @@ def build(
             f"unknown determinisation '{determinisation}'",
             hint=did_you_mean(determinisation, ["all-outcomes", "most-likely"]),
         )
-    atoms = _atoms(model)
-    states = _StateText(model, atoms)
-    actions = PDDL_NAMES.unique(model.actions.names(), set(PDDL_NAMES.reserved))
+    words = _Vocabulary(model)
+    states = _StateText(model, words)
     costs = _costs(model)
     mask = goal_mask(model, goal)
-    cases = _goal_cases(states, mask)
-    goal_operators = []
-    if len(cases) == 1:
-        goal_text = _conjunction(cases[0])
-    else:  # a disjunctive goal, compiled into free operators that add one goal atom
-        reached = PDDL_NAMES.unique(["reached-goal"], {a for row in atoms for a in row})[0]
-        goal_text = f"({reached})"
-        effect = [f"({reached})", _cost_effect(0.0)]
-        goal_operators = [
-            _operator(f"reach-goal--{k}", _conjunction(case), effect)
-            for k, case in enumerate(cases, start=1)
-        ]
+    single = _single_goal(states, mask)
+    goal_text = single if single is not None else f"({words.reached})"
+    goal_facts = (
+        []
+        if single is not None
+        else [f"({words.goal_state} {states.objects(s)})" for s in np.flatnonzero(mask).tolist()]
+    )
 
-    classical, probabilistic = [], []
-    for a, action in enumerate(actions):
+    transition_facts, cost_facts, probabilistic = [], [], []
+    for a, action in enumerate(words.actions):
         t = model.T[a]
         ptr = t.indptr.tolist()
         for s in range(model.num_states):
-            row_cols, row_probs = t.indices[ptr[s] : ptr[s + 1]], t.data[ptr[s] : ptr[s + 1]]
-            successors, probs = _ranked(row_cols, row_probs, s)
+            successors, probs = _ranked(
+                t.indices[ptr[s] : ptr[s + 1]], t.data[ptr[s] : ptr[s + 1]], s
+            )
             if not successors:
                 continue  # the action never changes this state
-            pre = states.conjunction(s)
-            cost = _cost_effect(costs[s, a])
-            if determinisation == "most-likely":
-                best = _most_likely(row_cols, row_probs)
-                if best != s:
-                    classical.append(
-                        _operator(f"{action}--s{s}", pre, [*states.change(s, best), cost])
-                    )
-            else:
-                for k, succ in enumerate(successors, start=1):
-                    classical.append(
-                        _operator(f"{action}--s{s}--o{k}", pre, [*states.change(s, succ), cost])
-                    )
+            here = states.objects(s)
+            cost = positional(costs[s, a])
+            cost_facts.append(f"(= ({words.cost[a]} {here}) {cost})")
+            kept = successors[:1] if determinisation == "most-likely" else successors
+            if determinisation == "most-likely":  # the most likely may be the self-loop
+                kept = [] if _most_likely_is_self(t, ptr, s) else kept
+            transition_facts += [f"({words.successor[a]} {here} {states.objects(u)})" for u in kept]
             branches = " ".join(
-                f"{positional(p)} (and {' '.join(states.change(s, succ))})"
-                for succ, p in zip(successors, _subunit(probs), strict=True)
+                f"{positional(p)} (and {' '.join(states.change(s, u))})"
+                for u, p in zip(successors, _subunit(probs), strict=True)
             )
             probabilistic.append(
-                _operator(f"{action}--s{s}", pre, [f"(probabilistic {branches})", cost])
+                _operator(
+                    f"{action}--s{s}",
+                    "",
+                    states.conjunction(s),
+                    [f"(probabilistic {branches})", f"(increase (total-cost) {cost})"],
+                )
             )
 
     name = PDDL_NAMES.legal(model.name)
-    requirements = [":strips", ":action-costs"]
-    predicates = atoms + ([[reached]] if goal_operators else [])
-    classical += goal_operators
-    probabilistic += goal_operators
-    init = states.conjunction(int(np.argmax(model.b0)))
-    init_atoms = init[5:-1] if init.startswith("(and ") else init
+    requirements = [":strips", ":typing", ":action-costs"]
+    start = np.argmax(model.b0)
+    init = [f"({words.atoms[i][d]})" for i, d in enumerate(states.all_digits[int(start)])]
+    has_goal_op = single is None
+    ppddl_ops = probabilistic + ([_reach_goal(words)] if has_goal_op else [])
     return PddlTexts(
-        domain=_domain(name, requirements, predicates, classical),
-        problem=_problem(name, init_atoms, goal_text),
-        ppddl_domain=_domain(
-            name, [*requirements, ":probabilistic-effects"], predicates, probabilistic
+        domain=_domain(
+            name,
+            [*requirements, ":numeric-fluents"],  # the pddl package wants it for cost-* terms
+            words,
+            True,
+            has_goal_op,
+            _lifted_operators(words, has_goal_op),
         ),
-        ppddl_problem=_problem(name, init_atoms, goal_text),
-        atoms=atoms,
+        problem=_problem(
+            name, words, init + goal_facts + transition_facts + cost_facts, goal_text, True
+        ),
+        ppddl_domain=_domain(
+            name, [*requirements, ":probabilistic-effects"], words, False, has_goal_op, ppddl_ops
+        ),
+        ppddl_problem=_problem(name, words, init + goal_facts, goal_text, False),
+        atoms=words.atoms,
         goal_states=np.flatnonzero(mask),
     )
+
+
+def _most_likely_is_self(t, ptr: list[int], s: int) -> bool:
+    cols, probs = t.indices[ptr[s] : ptr[s + 1]], t.data[ptr[s] : ptr[s + 1]]
+    return int(cols[np.lexsort((cols, -probs))[0]]) == s
 
 
 def companion_paths(domain_path: str | os.PathLike[str]) -> dict[str, Path]:
