@@ -34,16 +34,3 @@ TableRight:
   class: Region
   comment: The right table (a delivery destination).
 
-# -- regions of an office building (receptionist scenario) --
-Reception:
-  class: Region
-  comment: The reception desk.
-Lobby:
-  class: Region
-  comment: The entrance lobby in front of the desk.
-OfficeA:
-  class: Region
-  comment: Office A (a guiding destination).
-OfficeB:
-  class: Region
-  comment: Office B (a guiding destination).
