@@ -50,7 +50,6 @@ class BeliefTree:
         self.lower_stamp = GrowingArray(np.int64)  # alpha positions already compared
         self.lower_epoch = GrowingArray(np.int64)
         self.best_alpha = GrowingArray(np.int64)
-        self.upper_stamp = GrowingArray(np.int64)  # pair ids already folded into the edges
         self.edge_start = GrowingArray(np.int64)  # -1 until expanded
         self.edge_count = GrowingArray(np.int64)
         self.upper_action = GrowingArray(np.int64)
@@ -62,6 +61,7 @@ class BeliefTree:
         self.edge_lower = GrowingArray(np.float64)
         self.edge_best = GrowingArray(np.int64)
         self.edge_upper = GrowingArray(np.float64)
+        self.edge_upper_stamp = GrowingArray(np.int64)  # next pair id to fold in (-1: none yet)
         self.edge_child = GrowingArray(np.int64)
         self.edge_observation = GrowingArray(np.int64)
         self._successors: dict[int, Successors] = {}
@@ -100,7 +100,6 @@ class BeliefTree:
             (self.lower_stamp, 0),
             (self.lower_epoch, -1),
             (self.best_alpha, -1),
-            (self.upper_stamp, 0),
             (self.edge_start, -1),
             (self.edge_count, 0),
             (self.upper_action, -1),
@@ -142,6 +141,7 @@ class BeliefTree:
         self.edge_lower.extend(np.full(m, -np.inf))
         self.edge_best.extend(np.full(m, -1))
         self.edge_upper.extend(np.full(m, np.inf))
+        self.edge_upper_stamp.extend(np.full(m, -1, dtype=np.int64))
         self.edge_child.extend(np.full(m, -1))
         self._remember(node, succ)
         return succ

@@ -27,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from .growing import GrowingArray
+from .sawtooth_kernel import compiled_scan
 
 
 class SawtoothBound:
@@ -38,12 +39,16 @@ class SawtoothBound:
         Upper bounds on the value of each state (the corners of the simplex).
     planes : numpy.ndarray, shape (k, |S|), optional
         Upper-bound planes (fast-informed bound); ``max_k plane . x`` joins the minimum.
+    compiled : bool
+        Use the numba scan of :mod:`solver.sawtooth_kernel` when numba is installed.
     """
 
-    def __init__(self, corners: np.ndarray, planes: np.ndarray | None):
+    def __init__(self, corners: np.ndarray, planes: np.ndarray | None, *, compiled: bool = True):
         self.corners = np.asarray(corners, dtype=np.float64)
         self.planes_t = None if planes is None else np.ascontiguousarray(planes.T)
         self._position = np.full(self.corners.size, -1, dtype=np.int64)
+        self._local = np.empty(self.corners.size, dtype=np.int64)  # scratch of the kernel
+        self.compiled = compiled
         self.ptr = GrowingArray(np.int64, [0])
         self.indices = GrowingArray(np.int64)
         self.data = GrowingArray(np.float64)
@@ -108,6 +113,34 @@ class SawtoothBound:
         count = ids.size
         if first >= count:
             return values, self.next_id
+        scan = compiled_scan() if self.compiled else None
+        if scan is not None:
+            self._scan_compiled(scan, support, columns, first, count, values)
+        else:
+            self._scan_numpy(support, columns, first, count, values)
+        return values, self.next_id
+
+    def _scan_compiled(self, scan, support, columns, first, count, values) -> None:  # noqa: ANN001
+        position = self._position
+        position[support] = np.arange(support.size)
+        try:
+            self.entries_scanned += scan(
+                self.ptr.view(),
+                self.indices.view(),
+                self.data.view(),
+                self.gain.view(),
+                first,
+                count,
+                position,
+                np.ascontiguousarray(columns.T),
+                self.corners[support] @ columns,
+                values,
+                self._local,
+            )
+        finally:
+            position[support] = -1
+
+    def _scan_numpy(self, support, columns, first, count, values) -> None:  # noqa: ANN001
         ptr = self.ptr.view()
         lo, hi = int(ptr[first]), int(ptr[count])
         position = self._position
@@ -128,8 +161,7 @@ class SawtoothBound:
             phi = np.minimum.reduceat(ratios, fitted_starts, axis=0)
             correction = (phi * self.gain.view()[first:count][inside][:, None]).min(axis=0)
             corner_value = self.corners[support] @ columns
-            values = np.minimum(values, corner_value + correction)
-        return values, self.next_id
+            np.minimum(values, corner_value + correction, out=values)
 
     # -- pruning --------------------------------------------------------------------
     def keep(self, mask: np.ndarray) -> int:

@@ -34,9 +34,12 @@ from .kernels import SolverModel
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
 from .sawtooth import SawtoothBound
+from .sawtooth_kernel import compiled_scan
 
 #: An alpha vector is kept only if it raises the node's bound by more than this.
 IMPROVEMENT = 1e-12
+#: Models with at least this many states use the compiled sawtooth scan.
+COMPILED_FROM = 20
 #: Pruning may use at most this share of the elapsed time.
 PRUNING_SHARE = 0.1
 
@@ -82,7 +85,9 @@ class BoundSearch:
         for action, alpha in enumerate(blind_lower_bound(self.sm)):
             self.gamma.add(alpha, action)
         self.fib = fast_informed_bound(self.sm)
-        self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib)
+        self.upper = SawtoothBound(
+            corners=self.fib.max(axis=0), planes=self.fib, compiled=self._wants_compiled()
+        )
         self.tree = BeliefTree(self.sm)
         self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
         self.backups = 0
@@ -93,6 +98,16 @@ class BoundSearch:
         self.timer.add("initial bounds", time.perf_counter() - started)
         self._clock_start = time.perf_counter()
         self.backup(self.root)
+
+    def _wants_compiled(self) -> bool:
+        """Use (and load now, before the clock starts) the compiled sawtooth scan?
+
+        Loading numba and the cached kernel takes about a second, more than a tiny model
+        needs in total, so models below :data:`COMPILED_FROM` states keep the numpy scan.
+        """
+        if self.sm.num_states < COMPILED_FROM:
+            return False
+        return compiled_scan() is not None
 
     # -- bounds at nodes ------------------------------------------------------------
     def lower_root(self) -> float:
@@ -161,20 +176,37 @@ class BoundSearch:
         self.timer.add("lower backup", time.perf_counter() - started)
 
     def backup_upper(self, node: int) -> None:
-        """Refresh the edges' upper bounds with new pairs; store ``(b, U(b))`` if it improved."""
+        """Lazy upper-bound backup; stores ``(b, U(b))`` when the bound improved.
+
+        Only the greedy action's edges are refreshed with the pairs added since their last
+        refresh, repeated while the greedy action changes (as SARSOP does): the other
+        actions' cached Q-values stay valid upper bounds because pairs only lower them.
+        """
         started = time.perf_counter()
         tree, sm = self.tree, self.sm
         succ = tree.expand(node)
         edges = tree.edges(node)
-        since = int(tree.upper_stamp.view()[node])
-        previous = tree.edge_upper.view()[edges] if since > 0 else None
-        values, stamp = self.upper.evaluate(succ.support, succ.joint, since, previous)
-        tree.edge_upper.view()[edges] = values
-        tree.upper_stamp.view()[node] = stamp
+        actions = tree.edge_action.view()[edges]
+        edge_upper = tree.edge_upper.view()[edges]
+        stamps = tree.edge_upper_stamp.view()[edges]
         q_upper = succ.rewards + sm.discount * np.bincount(
-            tree.edge_action.view()[edges], values, minlength=sm.num_actions
+            actions, edge_upper, minlength=sm.num_actions
         )
-        action = int(np.argmax(q_upper))
+        while True:
+            action = int(np.argmax(q_upper))
+            mine = actions == action
+            if not mine.any():
+                break
+            since = int(stamps[mine][0])
+            if since == self.upper.next_id:
+                break
+            previous = edge_upper[mine] if since >= 0 else None
+            values, stamp = self.upper.evaluate(
+                succ.support, succ.joint[:, mine], max(since, 0), previous
+            )
+            edge_upper[mine] = values
+            stamps[mine] = stamp
+            q_upper[action] = succ.rewards[action] + sm.discount * float(values.sum())
         tree.upper_action.view()[node] = action
         if q_upper[action] < tree.upper.view()[node] - IMPROVEMENT:
             tree.upper.view()[node] = q_upper[action]

@@ -54,15 +54,17 @@ def _finite(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
 
 
-def _save_policy(policy: Any, path: Path, model: Any) -> None:
-    suffix = path.suffix.lower()
-    if suffix not in (".npz", ".policy"):
+def _check_policy_path(path: Path) -> None:
+    if path.suffix.lower() not in (".npz", ".policy"):
         raise ModelFileError(
             f"cannot tell the policy format of '{path.name}'",
             Location(str(path)),
             "use a .npz (pomdpc) or .policy (SARSOP XML) file name",
         )
-    if suffix == ".npz":
+
+
+def _save_policy(policy: Any, path: Path, model: Any) -> None:
+    if path.suffix.lower() == ".npz":
         policy.save(path)
         return
     try:
@@ -82,9 +84,11 @@ def run_solve(args: argparse.Namespace) -> int:
     from solver.progress import TerminalProgress
     from solver.solve import solve
 
-    model = load_model(args.model)
+    if args.output:
+        _check_policy_path(Path(args.output))  # before spending the solving time
     if args.timeout <= 0 or args.gap < 0:
         raise PomdpcError("--timeout must be positive and --gap non-negative")
+    model = load_model(args.model)
     display = None if args.quiet or args.json else TerminalProgress(sys.stderr)
     policy = solve(
         model,

@@ -1,0 +1,199 @@
+"""Benchmark the point-based solvers on the shared models and the bundled scenarios.
+
+For every (model, method) it runs ``solver.solve`` in a fresh subprocess (so that the peak
+memory is that run's) with a time limit and prints one table row: |S|, |A|, |O|, method,
+seconds, lower and upper bound at b0, alpha vectors, peak memory, SARSOP's reference lower
+bound from ``../shared/benchmarks/REFERENCE.md`` and the first time our lower bound came
+within 1% of it.
+
+Usage::
+
+    python benchmarks/solvers.py                       # default models, sarsop and hsvi, 60 s
+    python benchmarks/solvers.py --methods sarsop --timeout 30 --models Hallway.pomdp TagAvoid
+    python benchmarks/solvers.py --models all --markdown
+
+Run with ``OPENBLAS_NUM_THREADS=1`` on small machines (see solvers.md §7).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+PROJECT = Path(__file__).resolve().parents[1]
+SHARED = PROJECT.parent / "shared" / "benchmarks"
+DEFAULT_MODELS = [
+    "Tiger.pomdp",
+    "Hallway.pomdp",
+    "Hallway2.pomdp",
+    "TagAvoid.pomdp",
+    "RockSample_4_4.pomdp",
+    "RockSample_5_5.pomdp",
+    "RockSample_7_8.pomdp",
+]
+#: (key, width, number format); left-aligned when the width is negative
+COLUMNS = [
+    ("model", -22, ""),
+    ("S", 6, "d"),
+    ("A", 3, "d"),
+    ("O", 4, "d"),
+    ("method", -8, ""),
+    ("seconds", 8, ".2f"),
+    ("lower", 10, ".5g"),
+    ("upper", 10, ".5g"),
+    ("alphas", 7, "d"),
+    ("peak_mb", 8, ".0f"),
+    ("reference", 10, ".6g"),
+    ("s_to_1pct", 9, ".2f"),
+    ("sarsop_s_to_1pct", 9, ""),
+]
+
+
+def reference_table(path: Path = SHARED / "REFERENCE.md") -> dict[str, dict[str, str]]:
+    """Rows of the "SARSOP measured here" table, keyed by model file name."""
+    rows: dict[str, dict[str, str]] = {}
+    if not path.exists():
+        return rows
+    header: list[str] | None = None
+    for line in path.read_text().splitlines():
+        if not line.startswith("|"):
+            header = None if rows else header
+            continue
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if header is None:
+            header = [c.lower() for c in cells]
+            continue
+        if set(cells[0]) <= {"-", " "}:
+            continue
+        rows[cells[0]] = dict(zip(header, cells, strict=False))
+    return rows
+
+
+def _number(text: str | None) -> float | None:
+    try:
+        return float(text) if text not in (None, "") else None
+    except ValueError:
+        return None
+
+
+def resolve_models(names: list[str]) -> list[Path]:
+    """Model paths for names (file names in the shared folder, paths, or 'all')."""
+    if names == ["all"]:
+        found = sorted(p for p in (SHARED / "pomdp").glob("*") if p.suffix.lower() == ".pomdp")
+        return found + sorted((PROJECT / "scenarios").glob("*.yaml"))
+    paths = []
+    for name in names:
+        candidate = Path(name)
+        if not candidate.exists():
+            matches = sorted((SHARED / "pomdp").glob(f"{name}*"))
+            candidate = matches[0] if matches else candidate
+        paths.append(candidate)
+    return paths
+
+
+def run_one(model_path: str, method: str, timeout: float, reference: float | None) -> dict:
+    """Solve one model with one method in this process; returns the row as a dict."""
+    from compiler.io import load_model
+    from solver import solve
+
+    started = time.perf_counter()
+    model = load_model(model_path)
+    load_seconds = time.perf_counter() - started
+    policy = solve(model, method, timeout=timeout)
+    history = policy.history.as_array()
+    reached = None
+    if reference is not None:
+        ok = history[:, 1] >= reference - 0.01 * abs(reference)
+        reached = float(history[ok, 0][0]) if ok.any() else None
+    return {
+        "model": Path(model_path).name,
+        "S": model.num_states,
+        "A": model.num_actions,
+        "O": model.num_observations,
+        "method": method,
+        "load_seconds": load_seconds,
+        "seconds": float(policy.info.get("seconds", 0.0)),
+        "lower": policy.lower,
+        "upper": policy.upper,
+        "alphas": policy.num_vectors,
+        "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+        "s_to_1pct": reached,
+        "info": policy.info,
+    }
+
+
+def _cell(row: dict, key: str, width: int, spec: str) -> str:
+    value = row.get(key)
+    text = "-" if value is None else str(value)
+    if value is not None and spec and isinstance(value, int | float):
+        text = format(value, spec)
+    return text.ljust(-width) if width < 0 else text.rjust(width)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the benchmark and print the table."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--models", nargs="+", default=None, help="names, paths, or 'all'")
+    parser.add_argument("--methods", nargs="+", default=["sarsop", "hsvi"])
+    parser.add_argument("--timeout", type=float, default=60.0)
+    parser.add_argument("--markdown", action="store_true", help="print a markdown table")
+    parser.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
+    parser.add_argument(
+        "--one", nargs=4, metavar=("MODEL", "METHOD", "TIMEOUT", "REF"), help=argparse.SUPPRESS
+    )
+    args = parser.parse_args(argv)
+    if args.one:
+        model, method, timeout, ref = args.one
+        print(json.dumps(run_one(model, method, float(timeout), _number(ref))))
+        return 0
+    references = reference_table()
+    names = args.models or DEFAULT_MODELS + [
+        str(p) for p in sorted((PROJECT / "scenarios").glob("*.yaml"))
+    ]
+    rows = []
+    header = [name for name, _, _ in COLUMNS]
+    if args.markdown:
+        print("| " + " | ".join(header) + " |")
+        print("|" + "---|" * len(header))
+    else:
+        print(" ".join(_cell({k: k}, k, w, "") for k, w, _ in COLUMNS))
+    for path in resolve_models(names):
+        ref_row = references.get(path.name, {})
+        reference = _number(ref_row.get("lb at b0"))
+        for method in args.methods:
+            command = [
+                sys.executable,
+                __file__,
+                "--one",
+                str(path),
+                method,
+                str(args.timeout),
+                "" if reference is None else repr(reference),
+            ]
+            done = subprocess.run(command, capture_output=True, text=True, env=os.environ.copy())
+            if done.returncode != 0:
+                last = (done.stderr.strip().splitlines() or ["failed"])[-1]
+                print(f"{path.name:<22} {method:<8} failed: {last}")
+                continue
+            row = json.loads(done.stdout.strip().splitlines()[-1])
+            row["reference"] = reference
+            row["sarsop_s_to_1pct"] = ref_row.get("s to 1%") or "-"
+            rows.append(row)
+            cells = [_cell(row, key, width, spec) for key, width, spec in COLUMNS]
+            if args.markdown:
+                print("| " + " | ".join(c.strip() for c in cells) + " |", flush=True)
+            else:
+                print(" ".join(cells), flush=True)
+    if args.json:
+        Path(args.json).write_text(json.dumps(rows, indent=1))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,83 @@
+"""Compiled sawtooth scan (numba), used by :class:`solver.sawtooth.SawtoothBound` when present.
+
+Why compiled: after the incremental caches, the sawtooth scan still took 50-70% of the
+solver's CPU time on Hallway and TagAvoid (cProfile, ``benchmarks/solvers.py``). The numpy
+version must build a ``(pair entries x columns)`` ratio matrix, while most (pair, column)
+combinations are decided by their first entry that is zero in the column; a loop with early
+exits skips that work, as the C++ does. Without numba the numpy version runs instead (same
+results, tested against each other).
+
+Examples
+--------
+>>> import numpy as np
+>>> scan = compiled_scan()
+>>> scan is None or callable(scan)
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from functools import cache
+
+import numpy as np
+
+
+def _scan(
+    ptr: np.ndarray,
+    indices: np.ndarray,
+    data: np.ndarray,
+    gain: np.ndarray,
+    first: int,
+    count: int,
+    position: np.ndarray,
+    columns_t: np.ndarray,
+    corner_value: np.ndarray,
+    values: np.ndarray,
+    local: np.ndarray,
+) -> int:  # pragma: no cover - compiled
+    """Lower ``values`` with pairs ``first:count``; returns the pair entries examined."""
+    m = columns_t.shape[0]
+    examined = 0
+    for p in range(first, count):
+        g = gain[p]
+        if g >= 0.0:  # v >= c.b: the pair cannot lower any bound
+            continue
+        lo = ptr[p]
+        hi = ptr[p + 1]
+        n = hi - lo
+        fits = True
+        for k in range(n):
+            row = position[indices[lo + k]]
+            if row < 0:
+                fits = False
+                break
+            local[k] = row
+        examined += n
+        if not fits:
+            continue
+        for c in range(m):
+            phi = np.inf
+            for k in range(n):
+                x = columns_t[c, local[k]]
+                if x <= 0.0:
+                    phi = 0.0
+                    break
+                r = x / data[lo + k]
+                if r < phi:
+                    phi = r
+            if phi > 0.0:
+                v = corner_value[c] + phi * g
+                if v < values[c]:
+                    values[c] = v
+    return examined
+
+
+@cache
+def compiled_scan() -> Callable[..., int] | None:
+    """The numba-compiled scan, or None when numba is not installed."""
+    try:
+        import numba
+    except ImportError:
+        return None
+    return numba.njit(cache=True, nogil=True)(_scan)

@@ -1,0 +1,50 @@
+"""``pomdpc solve`` end to end through compiler.cli.main."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from compiler.cli import main
+from solver import AlphaVectorPolicy
+from solver.testing_models import TIGER_VALUE, tiger
+
+
+@pytest.fixture
+def tiger_file(tmp_path):  # noqa: ANN001, ANN201
+    path = tmp_path / "tiger.npz"
+    tiger().save(path)
+    return path
+
+
+def test_json_report_has_the_bounds_and_sizes(tiger_file, tmp_path, capsys) -> None:  # noqa: ANN001
+    out = tmp_path / "policy.npz"
+    code = main(["solve", str(tiger_file), "--timeout", "20", "--json", "-o", str(out)])
+    assert code == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["method"] == "sarsop"
+    assert report["lower"] == pytest.approx(TIGER_VALUE, abs=2e-3)
+    assert report["upper"] - report["lower"] <= 1e-3
+    assert report["alphas"] >= 1 and report["seconds"] >= 0
+    policy = AlphaVectorPolicy.load(out)
+    assert policy.lower == report["lower"] and policy.num_vectors == report["alphas"]
+
+
+def test_plain_output_is_one_readable_line(tiger_file, capsys) -> None:  # noqa: ANN001
+    assert main(["solve", str(tiger_file), "--method", "hsvi", "--timeout", "20", "--quiet"]) == 0
+    captured = capsys.readouterr()
+    assert captured.out.startswith("tiger: hsvi lower 19.37")
+    assert "upper" in captured.out and captured.err == ""
+
+
+def test_bad_policy_suffix_is_a_located_error(tiger_file, tmp_path, capsys) -> None:  # noqa: ANN001
+    bad = tmp_path / "policy.txt"
+    assert main(["solve", str(tiger_file), "--timeout", "5", "-o", str(bad), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}: error: cannot tell the policy format of 'policy.txt'" in err
+
+
+def test_missing_model_is_an_error_not_a_traceback(tmp_path, capsys) -> None:  # noqa: ANN001
+    assert main(["solve", str(tmp_path / "nope.pomdp")]) == 2
+    assert "error: no such file" in capsys.readouterr().err
