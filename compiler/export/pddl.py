@@ -137,7 +137,8 @@ def goal_mask(model: Model, goal: str | None = None) -> np.ndarray:
                 PomdpcWarning(
                     f"the model has {len(model.labels)} labels and none is called 'goal'; "
                     "the PDDL goal is the states with maximal reward",
-                    hint="pass goal=<label>, one of " + ", ".join(sorted(model.labels)),
+                    hint="call one label 'goal' (or pass goal=LABEL to "
+                    "compiler.export.pddl.write); labels: " + ", ".join(sorted(model.labels)),
                 ),
                 stacklevel=2,
             )
