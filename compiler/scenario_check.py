@@ -79,8 +79,63 @@ def _selects(sorted_indices: np.ndarray, index: int) -> bool:
     return position < sorted_indices.size and int(sorted_indices[position]) == index
 
 
+def first_negative(model: Model, table: str) -> tuple[int, int, int, float] | None:
+    """``(action, row, col, value)`` of the first negative entry of ``T`` or ``O``, or None.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> m = Model(S, A, S, [np.array([[1.2, -0.2], [0, 1]])], [np.eye(2)], np.zeros((2, 1)),
+    ...           [1.0, 0], 0.9)
+    >>> first_negative(m, "T")
+    (0, 0, 1, -0.2)
+    """
+    for action, matrix in enumerate(model.T if table == "T" else model.O):
+        negative = np.flatnonzero(matrix.data < 0)
+        if negative.size:
+            position = int(negative[0])
+            row = int(np.searchsorted(matrix.indptr, position, side="right") - 1)
+            return action, row, int(matrix.indices[position]), float(matrix.data[position])
+    return None
+
+
+def _row_error(
+    model: Model,
+    ops: Sequence[Op],
+    where: tuple[str, int, int],
+    subject: str,
+    *,
+    fallback: Location,
+    suffix: str = "",
+    hint: str,
+    hint_unwritten: str = "",
+) -> ScenarioError:
+    """The error for row ``where = (table, action, row)``, at the first op that wrote it."""
+    table, action, row = where
+    writers = row_writers(model, ops, table, action, row)
+    if not writers:
+        return ScenarioError(f"{subject}; no op writes it{suffix}", fallback, hint_unwritten)
+    names = ", ".join(
+        f"'{op.function}' at {op.source if op.source is not None else '(generated)'}"
+        for op in writers
+    )
+    location = next((op.source for op in writers if op.source is not None), fallback)
+    return ScenarioError(f"{subject}; written by {names}{suffix}", location, hint)
+
+
+def _row_subject(model: Model, table: str, action: int, row: int) -> str:
+    return (
+        f"the {table} row of action '{model.actions.name(action)}' "
+        f"{ROLE[table]} '{model.states.name(row)}'"
+    )
+
+
 def check_rows(model: Model, ops: Sequence[Op], fallback: Location, *, atol: float) -> None:
-    """Raise a located :class:`ScenarioError` for the first row of T or O off by more than ``atol``.
+    """Raise a located :class:`ScenarioError` for the first T or O row that is no distribution.
+
+    A row is refused if it holds a negative entry or its sum is off 1 by more than ``atol``.
 
     Parameters
     ----------
@@ -94,29 +149,35 @@ def check_rows(model: Model, ops: Sequence[Op], fallback: Location, *, atol: flo
         Allowed ``|row sum - 1|``.
     """
     for table in ("T", "O"):
+        negative = first_negative(model, table)
+        if negative is not None:
+            action, row, col, value = negative
+            col_name = (model.states if table == "T" else model.observations).name(col)
+            subject = (
+                f"{_row_subject(model, table, action, row)} gives '{col_name}' the negative "
+                f"probability {value:.12g}"
+            )
+            raise _row_error(
+                model,
+                ops,
+                (table, action, row),
+                subject,
+                fallback=fallback,
+                hint="probabilities must not be negative: check 'add' ops and 'values' blocks",
+            )
         found = bad_rows(model, table, atol)
         if not found:
             continue
         action, row, total = found[0]
-        writers = row_writers(model, ops, table, action, row)
-        subject = (
-            f"the {table} row of action '{model.actions.name(action)}' "
-            f"{ROLE[table]} '{model.states.name(row)}' sums to {total:.12g}, not 1"
-        )
         others = f"; {len(found) - 1} more {table} rows are off" if len(found) > 1 else ""
-        if not writers:
-            raise ScenarioError(
-                f"{subject}; no op writes it{others}",
-                fallback,
-                "add ops for it, or a 'normalize' op",
-            )
-        where = ", ".join(
-            f"'{op.function}' at {op.source if op.source is not None else '(generated)'}"
-            for op in writers
-        )
-        location = next((op.source for op in writers if op.source is not None), fallback)
-        raise ScenarioError(
-            f"{subject}; written by {where}{others}",
-            location,
-            "fix the values or add a 'normalize' op after them",
+        subject = f"{_row_subject(model, table, action, row)} sums to {total:.12g}, not 1"
+        raise _row_error(
+            model,
+            ops,
+            (table, action, row),
+            subject,
+            fallback=fallback,
+            suffix=others,
+            hint="fix the values or add a 'normalize' op after them",
+            hint_unwritten="add ops for it, or a 'normalize' op",
         )

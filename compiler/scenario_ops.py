@@ -36,8 +36,9 @@ from .yaml_lines import YamlNode
 TABLES = ("T", "O", "R")
 OP_KEYS = ("function", "table", "actions", "rows", "cols", "params")
 REWARD_KEYS = ("actions", "states", "value")
-#: Parameters that hold probabilities of T or O under ``set`` (checked to lie in [0, 1]).
-PROBABILITY_PARAMS = ("value", "probability")
+#: Parameters that hold probabilities of T or O under ``set`` (checked to lie in [0, 1]);
+#: ``values`` may be a nested list of them.
+PROBABILITY_PARAMS = ("value", "values", "probability")
 #: ``params`` key of an effect relative to the from-state (see compiler.lower).
 EFFECT_PARAM = "effect"
 
@@ -139,6 +140,17 @@ def _check_numbers(node: YamlNode, what: str) -> None:
         raise node.error(f"{what} is {'NaN' if math.isnan(node.value) else 'infinite'}")
 
 
+def _check_probabilities(node: YamlNode, key: str) -> None:
+    """Every number of a (nested list) probability parameter must lie in [0, 1]."""
+    if node.is_sequence:
+        for child in node.items():
+            _check_probabilities(child, key)
+    elif (
+        node.is_scalar and isinstance(node.value, int | float) and not isinstance(node.value, bool)
+    ):
+        node.as_number(f"probability '{key}'", 0.0, 1.0)
+
+
 def _check_effect(node: YamlNode, space: FactoredSpace, what: str) -> None:
     """An effect ``{variable: value | {shift: k}}`` must name variables of ``space``."""
     node.expect("mapping", what)
@@ -177,7 +189,7 @@ def parse_params(
     _check_numbers(node, "params")
     for key, _, child in node.entries():
         if table in ("T", "O") and function == "set" and key in PROBABILITY_PARAMS:
-            child.as_number(f"probability '{key}'", 0.0, 1.0)
+            _check_probabilities(child, key)
         if key == EFFECT_PARAM:
             space = spaces.observations if table == "O" else spaces.states
             _check_effect(child, space, f"params.{key}")
