@@ -6,7 +6,8 @@
 # Template language (docs/ontology.md): "$param" is a parameter of the block instance,
 # "$peer.x" / "$location.x" / "$target.x" / "$object.x" a parameter of a rule argument,
 # arithmetic on numbers is allowed ("1 - $successProbability"), "foreach: $table" repeats an
-# op for every entry ("$each.key", "$each.value", "$each.FIELD"). "scope: action" marks ops
+# op for every entry ("$each.key", "$each.value", "$each.FIELD"), "if: EXPR" drops the op when
+# EXPR is 0 or empty. "scope: action" marks ops
 # written once per action the block creates (whole-row action costs, seed 002 IV.E) instead of
 # once per rule, and never restricted by the rule's arguments.
 # Regenerate the OWL file after editing: python -m ontology.build
@@ -141,6 +142,7 @@ Drive:
   ops:
     - {function: frame, table: T, actions: $action, rows: $condition, params: {effect: {$target.variable: $target.value}}}
     - function: effect
+      if: $glitchProbability
       table: T
       actions: $action
       rows: $condition
@@ -169,12 +171,14 @@ Fetch:
   ops:
     - {function: frame, table: T, actions: $action, rows: $condition, params: {effect: {$target.variable: $target.value}}}
     - function: effect
+      if: 1 - $object.graspProbability
       table: T
       actions: $action
       rows: $condition
       cols: {$target.variable: $target.value}
       params: {effect: {$target.variable: $object.storedAt}, probability: 1 - $object.graspProbability}
     - function: effect
+      if: $glitchProbability
       table: T
       actions: $action
       rows: $condition
