@@ -80,4 +80,21 @@ def compiled_scan() -> Callable[..., int] | None:
         import numba
     except ImportError:
         return None
-    return numba.njit(cache=True, nogil=True)(_scan)
+    scan = numba.njit(cache=True, nogil=True)(_scan)
+    # the first call loads the cached machine code and numba's type system (about a second);
+    # pay it here, where callers choose to (before a solver starts its clock)
+    empty_i, one_f = np.zeros(1, dtype=np.int64), np.zeros(1)
+    scan(
+        empty_i,
+        empty_i[:0],
+        one_f[:0],
+        one_f[:0],
+        0,
+        0,
+        empty_i,
+        np.zeros((1, 1)),
+        one_f,
+        one_f.copy(),
+        empty_i.copy(),
+    )
+    return scan
