@@ -88,10 +88,11 @@ def run_compile(args: argparse.Namespace) -> int:
         target = outdir / f"{model.name}{suffix}"
         write(model, target)
         written.append(str(target))
+    writing = time.perf_counter() - start - seconds
     print(
         f"{model.name}: |S|={model.num_states} |A|={model.num_actions} "
         f"|O|={model.num_observations} nnz(T)={model.nnz_T} nnz(O)={model.nnz_O} "
-        f"compiled in {seconds:.3f} s -> {', '.join(written)}"
+        f"compiled in {seconds:.3f} s; wrote {', '.join(written)} in {writing:.3f} s"
     )
     return 0
 

@@ -35,7 +35,8 @@ def test_compile_writes_npz_and_pomdp_and_prints_one_summary_line(compiled):
     assert sorted(p.name for p in outdir.iterdir()) == ["tiger.npz", "tiger.pomdp"]
     (line,) = out.splitlines()
     assert re.fullmatch(
-        r"tiger: \|S\|=2 \|A\|=3 \|O\|=2 nnz\(T\)=10 nnz\(O\)=12 compiled in [0-9.]+ s -> .*",
+        r"tiger: \|S\|=2 \|A\|=3 \|O\|=2 nnz\(T\)=10 nnz\(O\)=12 compiled in [0-9.]+ s; "
+        r"wrote .*tiger\.npz, .*tiger\.pomdp in [0-9.]+ s",
         line,
     )
 
