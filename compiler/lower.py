@@ -56,6 +56,7 @@ Examples
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -119,6 +120,10 @@ class Op:
     params: Mapping[str, Any] = field(default_factory=dict)
     source: Location | None = None
     origin: Mapping[str, Any] = field(default_factory=dict)
+
+    def __hash__(self) -> int:
+        # params and patterns may be dicts: hash the canonical JSON form instead
+        return hash(json.dumps(self.to_json(), sort_keys=True, default=str))
 
     def to_json(self) -> dict[str, Any]:
         """The op as a JSON-ready dict (patterns and parameters as plain lists/dicts)."""

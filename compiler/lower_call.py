@@ -200,12 +200,12 @@ class OpCall:
                 exc.hint or did_you_mean(str(raw), self.action_space.names()),
             )
 
-    def guard_size(self, count: int) -> None:
+    def guard_size(self, count: int, hint: str | None = None) -> None:
         """Refuse to enumerate an absurd number of target entries."""
         if count > MAX_ENUMERATED_ENTRIES:
             self.fail(
                 f"this op would write {count} entries (more than {MAX_ENUMERATED_ENTRIES})",
-                "restrict 'rows'/'cols' with a pattern or use an 'effect'",
+                hint or "restrict 'rows'/'cols' with a pattern or use an 'effect'",
             )
 
 

@@ -329,7 +329,18 @@ def _similarity_rows(call: OpCall) -> tuple[np.ndarray, np.ndarray]:
             value = state_variable.values[int(np.flatnonzero(sums <= 0)[0])]
             call.fail(f"{what}: the row of state value '{value}' is all zero")
         factors.append((digits[:, position], sp.csr_matrix(m / sums[:, None])))
-    rows, cols, values = rowwise_product(call.rows, factors, call.guard_size)
+    unlisted = [z.name for z in call.observations.variables if z.name not in spec]
+    hint = (
+        (
+            f"observation variables without a metric are uniform ({', '.join(unlisted)}); "
+            "give them one, e.g. 'identity'"
+        )
+        if unlisted
+        else "use sparser metrics"
+    )
+    rows, cols, values = rowwise_product(
+        call.rows, factors, lambda count: call.guard_size(count, hint)
+    )
     return call.store.key(rows, cols), values
 
 

@@ -21,7 +21,8 @@ Warnings:
 - states unreachable from the support of ``b0`` under any sequence of actions (a
   breadth-first search over the union of the transition graphs, ``scipy.sparse.csgraph``);
 - observations no action ever emits from a reachable state;
-- discount exactly 1 (undiscounted: point-based solvers need a finite horizon).
+- discount exactly 1 (undiscounted: point-based solvers need a finite horizon);
+- a state label (atomic proposition) that holds in no state.
 
 Tolerance
 ---------
@@ -78,7 +79,7 @@ class Diagnostic:
     severity : {"error", "warning"}
     code : str
         Machine-readable kind: ``row-sum``, ``negative``, ``non-finite``, ``belief``,
-        ``discount``, ``unreachable``, ``never-emitted``, ``truncated``.
+        ``discount``, ``unreachable``, ``never-emitted``, ``empty-label``, ``truncated``.
     message : str
         What is wrong, naming actions, states and observations by name.
     table : str or None
@@ -166,6 +167,9 @@ def check_model(
                 "discount is 1 (undiscounted); point-based solvers need a discount below 1",
             )
         )
+    for label, mask in sorted(model.labels.items()):
+        if not mask.any():
+            found.append(Diagnostic("warning", "empty-label", f"label '{label}' holds in no state"))
     if reachability:
         found += _check_reachability(model, max_reports)
     return sorted(found, key=lambda d: d.severity != "error")

@@ -246,6 +246,7 @@ def test_provenance_records_footprint_and_source():
     assert record["entries"] == len(REGIONS)
     assert record["origin"] == {"rule": "Introduction0"}
     assert Op.from_json(record) == op
+    assert len({op, Op.from_json(record)}) == 1  # ops hash although their params are dicts
 
 
 @pytest.mark.parametrize(

@@ -135,3 +135,35 @@ def test_local_dynamics_on_a_large_space_stay_sparse():
     assert T.shape == (10**5, 10**5)
     assert T.nnz < 30 * 10**5
     np.testing.assert_allclose(np.asarray(T.sum(axis=1)).ravel(), 1.0)
+
+
+@pytest.mark.parametrize("n_variables", [4, 5])
+def test_compile_memory_grows_with_the_non_zeros_not_with_the_states_squared(n_variables):
+    """Peak allocation per stored non-zero stays bounded from 10^4 to 10^5 states."""
+    import tracemalloc
+
+    from compiler.lower import compile_ops
+
+    space = random_space([10] * n_variables)
+    actions = FactoredSpace.flat(["a0", "a1", "a2", "a3"], "action")
+    local = {"gaussian": 0.6}
+    ops = [Op("product", "T", f"a{k}", params={"factors": {f"v{k}": local}}) for k in range(4)]
+    ops.append(
+        Op(
+            "effect",
+            "T",
+            rows={"v1": "v1_0"},
+            params={"effect": {"v2": {"shift": 1}}, "probability": 0.1},
+        )
+    )
+    metrics = {v.name: "identity" for v in space.variables} | {"v0": local}
+    ops.append(Op("similarity", "O", params={"metrics": metrics}))
+    tracemalloc.start()
+    try:
+        model = compile_ops(space, actions, space, ops, b0="*", discount=0.9)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    nnz = model.nnz_T + model.nnz_O
+    assert nnz < 30 * space.size
+    assert peak / nnz < 80  # bytes per non-zero: a dense |S| x |S| would be 8 |S|^2 bytes

@@ -155,3 +155,9 @@ def test_reports_are_capped_and_counted():
     found = messages(m, "error", max_reports=5)
     assert len(found) == 6
     assert found[-1] == "... and 25 more T rows of 'a' not summing to 1"
+
+
+def test_a_label_that_holds_nowhere_is_a_warning():
+    m = model()
+    m.labels["goal"] = np.zeros(3, dtype=bool)
+    assert messages(m, "warning") == ["label 'goal' holds in no state"]
