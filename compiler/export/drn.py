@@ -6,7 +6,8 @@ Storm's POMDPs observe the *state*: each state carries one observation id. Our
 * state 0, ``init``: its own observation 0 and one action ``start`` that moves by ``b0``;
 * ``(s, none)`` for each ``s`` with ``b0(s) > 0``: observation 1 (nothing observed yet);
 * ``(s', o)`` for each pair that some ``O[a]`` makes possible, sorted by ``s'`` then ``o``:
-  observation ``o + 2``.
+  observation ``2 + k`` for the ``k``-th model observation that occurs (Storm numbers
+  observations ``0 .. n-1`` and counts ``n``, so unused model observations get no id).
 
 From every ``(s, .)`` state, action ``a`` goes to ``(s', o)`` with probability
 ``T[a][s, s'] * O[a][s', o]``; every non-initial state offers every action, so states that
@@ -89,19 +90,23 @@ class ProductLayout:
         return 1 + (self.num_states - 1) * self.num_actions
 
     @property
+    def used_observations(self) -> np.ndarray:
+        """The model observations that occur, in order; ``used[k]`` has Storm id ``2 + k``."""
+        return np.unique(self.pair_observations)
+
+    @property
     def num_observations(self) -> int:
         """Distinct observation ids: ``init``, ``none`` and each model observation used."""
-        return 2 + len(np.unique(self.pair_observations))
+        return 2 + len(self.used_observations)
 
     def model_state(self) -> np.ndarray:
         """Model state of every DRN state (``-1`` for ``init``)."""
         return np.concatenate([[-1], self.start_states, self.pair_states])
 
     def observation(self) -> np.ndarray:
-        """Storm observation id of every DRN state (0 ``init``, 1 none, ``o + 2``)."""
-        return np.concatenate(
-            [[0], np.ones(len(self.start_states), np.int64), self.pair_observations + 2]
-        )
+        """Storm observation id of every DRN state (0 ``init``, 1 none, then ``2 + k``)."""
+        ids = 2 + np.searchsorted(self.used_observations, self.pair_observations)
+        return np.concatenate([[0], np.ones(len(self.start_states), np.int64), ids])
 
 
 def product_layout(model: Model) -> ProductLayout:

@@ -139,10 +139,12 @@ def test_discounted_cost_of_a_policy_matches_numpy(model, tmp_path):
     actions = drn.DRN_NAMES.unique(model.actions.names(), {drn.START_ACTION})
     pomdp = check_accepted(model, tmp_path)
 
+    used = drn.product_layout(model).used_observations
+
     def choose(observation, labels):
         if observation == 0:
             return drn.START_ACTION
-        return actions[policy[-1] if observation == 1 else policy[observation - 2]]
+        return actions[policy[-1] if observation == 1 else policy[used[observation - 2]]]
 
     path = tmp_path / "policy.drn"
     path.write_text(storm_policy_dtmc(pomdp, choose))
