@@ -30,7 +30,7 @@ import numpy as np
 
 from .errors import Location, ScenarioError, did_you_mean
 from .lower import FUNCTIONS, Op
-from .space import WILDCARD, FactoredSpace, Pattern, PatternError
+from .space import SEPARATOR, WILDCARD, FactoredSpace, Pattern, PatternError
 from .yaml_lines import YamlNode
 
 TABLES = ("T", "O", "R")
@@ -118,8 +118,28 @@ def parse_pattern(node: YamlNode, space: FactoredSpace, what: str) -> Pattern:
         try:
             space.select(text)
         except PatternError as exc:
-            raise _pattern_error(node, exc, what) from None
+            location = node.location_of(_bad_part_offset(space, text))
+            raise ScenarioError(f"{exc.message} in {what}", location, exc.hint or None) from None
     return text
+
+
+def _bad_part_offset(space: FactoredSpace, text: str) -> int:
+    """Offset in ``text`` of the first value a ``"A|*|C"`` pattern gets wrong (0 if none)."""
+    parts = [text] if space.is_flat else text.split(SEPARATOR)
+    if len(parts) != len(space.variables):
+        return 0
+    offset = 0
+    for variable, part in zip(space.variables, parts, strict=True):
+        inner = 0
+        for alternative in part.split(",") if part != WILDCARD else []:
+            stripped = alternative.strip()
+            try:
+                variable.index(stripped)
+            except PatternError:
+                return offset + inner + alternative.index(stripped)
+            inner += len(alternative) + 1
+        offset += len(part) + 1
+    return 0
 
 
 def _alternatives(value_pattern: str | list[str]) -> str | list[str]:

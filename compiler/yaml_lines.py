@@ -66,6 +66,8 @@ class YamlNode:
         The raw text of a scalar as written (``""`` for collections).
     key_locations : dict of str to Location
         For a mapping: where each key was written.
+    style : str or None
+        A scalar's quoting: None (plain), ``"'"`` or ``'"'`` (``"|"`` / ``">"`` for blocks).
 
     Examples
     --------
@@ -79,6 +81,7 @@ class YamlNode:
     location: Location
     text: str = ""
     key_locations: dict[str, Location] = field(default_factory=dict)
+    style: str | None = None
 
     # -- access ----------------------------------------------------------------------
     @property
@@ -118,6 +121,25 @@ class YamlNode:
     def items(self) -> list[YamlNode]:
         """The children of a sequence (a scalar or mapping counts as a one-item list)."""
         return list(self.value) if self.is_sequence else [self]
+
+    def location_of(self, offset: int) -> Location:
+        """Where character ``offset`` of a scalar's text was written.
+
+        Exact for one-line plain and quoted scalars without escapes; otherwise the scalar's
+        own location.
+
+        Examples
+        --------
+        >>> node = parse_yaml('rows: "Hall|Kitchn"', "f.yaml")["rows"]
+        >>> str(node.location_of(5))
+        'f.yaml:1:13'
+        """
+        quoted = self.style in ("'", '"')
+        escaped = any(c in self.text for c in "\n\t\\'\"")
+        if self.style not in (None, "'", '"') or (quoted and escaped) or "\n" in self.text:
+            return self.location
+        column = self.location.column + (1 if quoted else 0) + offset
+        return Location(self.location.file, self.location.line, column)
 
     # -- checked conversions ---------------------------------------------------------
     def error(self, message: str, hint: str | None = None) -> ScenarioError:
@@ -303,10 +325,10 @@ class _Converter:
 
     def _scalar(self, node: yaml.ScalarNode, location: Location) -> YamlNode:
         if node.tag in _TEXT_TAGS:
-            return YamlNode("scalar", node.value, location, node.value)
+            return YamlNode("scalar", node.value, location, node.value, style=node.style)
         self._check_tag(node, _SCALAR_TAGS, location)
         value = self.loader.construct_object(node)
-        return YamlNode("scalar", value, location, node.value)
+        return YamlNode("scalar", value, location, node.value, style=node.style)
 
     def _mapping(self, node: yaml.MappingNode, location: Location) -> YamlNode:
         children: dict[str, YamlNode] = {}
