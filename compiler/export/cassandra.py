@@ -171,13 +171,18 @@ def _find_header(text: str) -> re.Match[str] | None:
     return None
 
 
-def _read_text(file: Path) -> str:
+def read_file_bytes(file: Path) -> bytes:
+    """The bytes of a model file; a missing or unreadable file is a :class:`ModelFileError`."""
     try:
-        data = file.read_bytes()
+        return file.read_bytes()
     except FileNotFoundError:
         raise ModelFileError("no such file", Location(str(file))) from None
     except OSError as exc:
         raise ModelFileError(f"cannot read the file: {exc.strerror}", Location(str(file))) from None
+
+
+def _read_text(file: Path) -> str:
+    data = read_file_bytes(file)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:

@@ -283,7 +283,7 @@ class RewardTable:
         self, action: int, records: np.ndarray, T: sp.csr_matrix, O: sp.csr_matrix
     ) -> np.ndarray:
         n_s = self.shape[1]
-        s, s2, z, weight = _support(T, O)
+        s, s2, z, weight = support_triples(T, O)
         base = self._base[action, s]
         best_seq = self._base_seq[action, s]
         best_val = base.copy()
@@ -327,11 +327,11 @@ _FINE_PATTERNS = tuple(
 )
 
 
-def _support(
+def support_triples(
     T: sp.csr_matrix, O: sp.csr_matrix
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Triples ``(s, s', z)`` with ``T[s, s'] * O[s', z] > 0`` and that product."""
-    s, s2, t = _coo(T)
+    s, s2, t = coo_arrays(T)
     per_row = np.diff(O.indptr)[s2]
     offsets = np.arange(per_row.sum()) - np.repeat(np.cumsum(per_row) - per_row, per_row)
     positions = np.repeat(O.indptr[:-1][s2], per_row) + offsets
@@ -339,6 +339,6 @@ def _support(
     return np.repeat(s, per_row), np.repeat(s2, per_row), O.indices[positions], weight
 
 
-def _coo(matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def coo_arrays(matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))
     return rows, matrix.indices.astype(np.int64), matrix.data
