@@ -1,4 +1,4 @@
-# error: 11:21: unknown value 'rooom' for variable 'place' in rows (did you mean 'room'?)
+# error: 11:22: unknown value 'rooom' for variable 'place' in rows (did you mean 'room'?)
 name: robot
 discount: 0.95
 variables:
