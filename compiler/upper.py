@@ -173,6 +173,7 @@ def expand(rules: Sequence[Rule], kb: Any, spaces: Any, data_dir: Path | None = 
     ops: list[Op] = []
     perceptions: list[_Perception] = []
     written_once: set[str] = set()
+    kb_actions = _knowledge_base_actions(kb)
     for rule in rules:
         block = _resolve(kb, rule, "block", rule.block)
         arguments = {
@@ -195,6 +196,11 @@ def expand(rules: Sequence[Rule], kb: Any, spaces: Any, data_dir: Path | None = 
                         ("params", {}),
                     )
                 }
+                fields["actions"] = _scenario_actions(
+                    fields["actions"], spaces.actions, kb_actions, rule, block
+                )
+                if not fields["actions"]:
+                    continue  # a list of actions none of which this scenario has
                 origin = _origin(rule, block, declaring, index, each_key, arguments, env)
                 if scope == "action":
                     key = json.dumps([block.name, declaring, index, each_key, fields], default=str)
@@ -378,6 +384,39 @@ def _pattern(value: Any) -> Any:
         out = {k: v for k, v in out.items() if v != WILDCARD}
         return out or WILDCARD
     return value
+
+
+def _knowledge_base_actions(kb: Any) -> set[str]:
+    """Every action name some instance of the knowledge base creates."""
+    names = set()
+    for name in kb.instances:
+        parameter = kb.resolve(name).parameters.get("action")
+        if parameter is not None:
+            names.add(str(parameter.value))
+    return names
+
+
+def _scenario_actions(
+    value: Any, actions: FactoredSpace, kb_actions: set[str], rule: Rule, block: Any
+) -> Any:
+    """Drop listed actions the scenario does not have but other knowledge-base blocks create.
+
+    A perception or behaviour block lists the actions it concerns (``[greet, ask_wish, ...]``);
+    a scenario reusing the block may have only some of them. A name no block creates is a
+    mistake and reported with a did-you-mean hint.
+    """
+    pattern = _pattern(value)
+    if not isinstance(pattern, list):
+        return pattern
+    have = set(actions.variables[0].values) if actions.is_flat else set(actions.names())
+    for name in pattern:
+        if str(name) not in have and str(name) not in kb_actions:
+            raise ScenarioError(
+                f"rule {rule.text}: block '{block.name}' names an unknown action '{name}'",
+                rule.location,
+                did_you_mean(str(name), sorted(have)),
+            )
+    return [str(n) for n in pattern if str(n) in have]
 
 
 def _action_pattern(value: Any, actions: FactoredSpace) -> Any:

@@ -200,3 +200,31 @@ def test_ontology_cli_lists_and_shows(capsys):
     assert shown["inherits"] == ["Operator0"]
     assert main(["ontology", "show", "Introducton0"]) == 2
     assert "did you mean 'Introduction0'?" in capsys.readouterr().err
+
+
+def test_the_tutorials_greeter_compiles_as_written():
+    text = (Path(__file__).resolve().parents[2] / "docs" / "tutorial-knowledge-base.md").read_text()
+    blocks = text.split("```yaml\n")[1:3]  # the modalities, then the rules
+    scenario = "".join(block.split("```")[0] for block in blocks)
+    model = compile_text(scenario, "greeter.yaml")
+    assert model.actions.names() == ["idle", "call_out", "greet", "ask_wish", "farewell"]
+    steps = trace_entry(model, "T", "greet", "LabRegC|NoDialog|Facing", "LabRegC|Greeted|Facing")
+    assert steps[0].value_after == pytest.approx(0.6)
+    assert [d for d in check_model(model) if d.severity == "error"] == []
+
+
+def test_block_action_lists_drop_actions_of_other_scenarios_but_not_typos():
+    # SpeechRecognition1 lists the waiter's ask_destination, which this scenario lacks
+    model = compile_text(HEADER + "  - [Introduction0, LabRegC]\n  - [SpeechRecognition1]\n")
+    assert model.actions.names() == ["greet"]
+    text = (
+        HEADER.replace("rules:\n", "")
+        + """rules:
+  instances:
+    Ears0: {inherits: SpeechRecognition1, parameters: {actions: [greet, gret]}}
+  apply: [[Introduction0, LabRegC], [Ears0]]
+"""
+    )
+    with pytest.raises(ScenarioError, match="unknown action 'gret'") as err:
+        compile_text(text, "bad.yaml")
+    assert err.value.hint == "did you mean 'greet'?"
