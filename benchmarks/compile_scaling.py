@@ -13,7 +13,8 @@ pairs. The built-in source generates factored scenarios of ``n`` ordered variabl
 values (10^n states) with local dynamics: ``inc-k`` / ``dec-k`` move variable ``k`` one step
 with probability 0.8, every action lets the next variable drift by one with probability
 0.05 (a superimposed effect), two variables are sensed with a banded metric and the others
-exactly. Other scenarios (the waiter, a scaled waiter) are added as further sources.
+exactly. The bundled source compiles every file in ``scenarios/`` (the tiger, the delivery
+robot, the waiter, ...); more sources (a scaled waiter) are added as further functions.
 
 Run::
 
@@ -100,8 +101,10 @@ def factored_rows(max_exponent: int, folder: Path) -> list[Row]:
 
 
 def bundled_rows(max_exponent: int, folder: Path) -> list[Row]:
-    """The factored scenarios shipped in scenarios/ that are written in lower-tier ops."""
-    return [("scenarios/delivery.yaml", PROJECT / "scenarios" / "delivery.yaml")]
+    """Every scenario shipped in scenarios/ (lower-tier ops and knowledge-base rules alike)."""
+    return [
+        (f"scenarios/{path.name}", path) for path in sorted((PROJECT / "scenarios").glob("*.yaml"))
+    ]
 
 
 #: Each source returns (label, scenario path) rows; add a function here for new rows.
