@@ -182,7 +182,11 @@ def _marginal(variable: Variable, node: YamlNode) -> np.ndarray:
         if abs(total - 1.0) > BELIEF_ATOL:
             raise node.error(f"{what} sums to {total:.12g}, not 1", "make the probabilities add up")
         return out
-    allowed = [item.as_name(f"value of '{variable.name}'") for item in node.items()]
+    allowed = [
+        value.strip()
+        for item in node.items()
+        for value in item.as_name(f"value of '{variable.name}'").split(",")
+    ]
     if allowed == ["uniform"]:
         allowed = [WILDCARD]
     try:
