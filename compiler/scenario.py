@@ -25,9 +25,9 @@ examples, is ``docs/scenario-format.md``; in short::
 
 Ops apply in a fixed order: the ``rules:`` expansion first (knowledge-base blocks), then the
 ``ops:`` entries in file order (hand-written refinements), then ``rewards:``. After compiling,
-every row of every ``T[a]`` and ``O[a]`` must sum to 1 within :data:`ROW_ATOL`; the first row
-that does not is reported at the line of the first op that wrote it, naming the action, the
-state and every op that wrote the row.
+every row of every ``T[a]`` and ``O[a]`` must be a distribution (no negative entry, a sum of 1
+within :data:`ROW_ATOL`); the first row that is not is reported at the line of the first op
+that wrote it, naming the action, the state and every op that wrote the row.
 
 Every mistake raises :class:`~compiler.errors.ScenarioError` with ``FILE:LINE:COL``.
 
