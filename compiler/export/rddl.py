@@ -54,29 +54,14 @@ import scipy.sparse as sp
 from ..atomic import atomic_text
 from ..model import Model
 from ..space import FactoredSpace
-from .factoring import drop_independent_axes, factors, indicators, marginals
+from .factoring import factors, indicators, marginals
 from .lexical import RDDL_NAMES, positional
 from .preflight import normalised
+from .rddl_tables import Cpf, Fluent, Table, conditional, dense_table, joint_conditional
 
-#: Largest dense table (entries) built to look for independent parents; bigger joint tables
-#: are written from the sparse matrices with every parent kept.
-DENSE_LIMIT = 4_000_000
 DEFAULT_HORIZON = 100
 DOMAIN_SUFFIX = "_domain.rddl"
 INSTANCE_SUFFIX = "_instance.rddl"
-
-
-@dataclass(frozen=True)
-class Fluent:
-    """An enum-valued RDDL fluent: its identifier, its type and its values (without ``@``)."""
-
-    name: str
-    type_name: str
-    values: tuple[str, ...]
-
-    def value(self, index: int) -> str:
-        """The ``@value`` literal of value ``index``."""
-        return "@" + self.values[index]
 
 
 @dataclass(frozen=True)
@@ -169,144 +154,23 @@ def _joint(space: FactoredSpace, factored: bool, variable: str) -> FactoredSpace
     return FactoredSpace.numbered(space.size, "j", variable)
 
 
-def _transitions_factor(model: Model) -> tuple[bool, list[list[np.ndarray]] | None]:
-    """Whether T and b0 factor per state variable; the per-action marginals if so."""
-    space = model.states
+def _per_variable(
+    mats: Sequence[sp.spmatrix], space: FactoredSpace
+) -> list[list[np.ndarray]] | None:
+    """Per matrix, the per-variable marginals of its rows if every row is their product.
+
+    ``None`` when the space is flat (nothing to factor) or some row does not factor.
+    """
     if space.is_flat:
-        return False, None
+        return None
     onehots = indicators(space)
-    per_action = []
-    for t in model.T:
-        margs = marginals(t, space, onehots)
-        if not factors(t, space, margs):
-            return False, None
-        per_action.append(margs)
-    b0 = sp.csr_matrix(model.b0.reshape(1, -1))
-    if not factors(b0, space, marginals(b0, space, onehots)):
-        return False, None
-    return True, per_action
-
-
-def _observations_factor(model: Model) -> tuple[bool, list[list[np.ndarray]] | None]:
-    space = model.observations
-    if space.is_flat:
-        return False, None
-    onehots = indicators(space)
-    per_action = []
-    for o in model.O:
-        margs = marginals(o, space, onehots)
-        if not factors(o, space, margs):
-            return False, None
-        per_action.append(margs)
-    return True, per_action
-
-
-class _Table:
-    """A non-fluent table: name, parameter fluents and non-zero entries."""
-
-    def __init__(self, name: str, params: list[Fluent], index: list[np.ndarray], values):
-        self.name = name
-        self.params = params
-        self.index = index
-        self.values = np.asarray(values, dtype=np.float64)
-
-    def declaration(self) -> str:
-        types = ", ".join(p.type_name for p in self.params)
-        head = f"{self.name}({types})" if self.params else self.name
-        return f"{head} : {{ non-fluent, real, default = 0.0 }};"
-
-    def call(self, args: Sequence[str]) -> str:
-        return f"{self.name}({', '.join(args)})" if args else self.name
-
-    def entries(self) -> list[str]:
-        columns = [
-            [p.value(i) for i in range(len(p.values))] for p in self.params
-        ]  # literal per value, looked up by index
-        lines = []
-        for k, value in enumerate(self.values.tolist()):
-            args = [columns[j][int(self.index[j][k])] for j in range(len(self.params))]
-            lines.append(f"    {self.call(args)} = {positional(value)};")
-        return lines
-
-
-def _dense_table(
-    name: str, table: np.ndarray, parents: list[Fluent], child: Fluent | None
-) -> tuple[_Table, list[int]]:
-    """A table over ``parents`` (+ ``child``) with the independent parents dropped."""
-    kept, reduced = drop_independent_axes(table, len(parents))
-    params = [parents[i] for i in kept] + ([child] if child is not None else [])
-    if reduced.ndim == 0:  # a constant: one parameterless entry (or none if zero)
-        return _Table(name, [], [], [float(reduced)] if reduced else []), kept
-    index = list(np.nonzero(reduced))
-    return _Table(name, params, index, reduced[tuple(index)]), kept
-
-
-def _sparse_table(
-    name: str, mats: Sequence[sp.csr_matrix], state: Fluent, action: Fluent, child: Fluent
-) -> _Table:
-    """``name(state, act, child)`` from per-action sparse matrices (rows = joint states)."""
-    rows, acts, cols, vals = [], [], [], []
-    for a, m in enumerate(mats):
-        coo = m.tocoo()
-        rows.append(coo.row)
-        acts.append(np.full(coo.nnz, a))
-        cols.append(coo.col)
-        vals.append(coo.data)
-    index = [np.concatenate(rows), np.concatenate(acts), np.concatenate(cols)]
-    return _Table(name, [state, action, child], index, np.concatenate(vals))
-
-
-class _Cpf:
-    """One conditional table turned into a ``Discrete`` CPF over a child fluent."""
-
-    def __init__(self, table: _Table, kept: list[int], parents_args: list[str], child: Fluent):
-        self.table = table
-        self.args = [parents_args[i] for i in kept]
-        self.child = child
-
-    def discrete(self) -> str:
-        cases = ", ".join(
-            f"{self.child.value(i)} : {self.table.call([*self.args, self.child.value(i)])}"
-            for i in range(len(self.child.values))
-        )
-        return f"Discrete({self.child.type_name}, {cases})"
-
-
-def _conditional(
-    name: str,
-    per_action: Sequence[np.ndarray],
-    row_space: FactoredSpace,
-    parents: list[Fluent],
-    args: list[str],
-    child: Fluent,
-) -> _Cpf:
-    """CPF of ``child`` from per-action ``(|rows|, k)`` tables; parents = row fluents + act."""
-    stacked = np.stack(per_action, axis=1)  # (rows, A, k)
-    shaped = stacked.reshape(*row_space.sizes, len(per_action), stacked.shape[-1])
-    table, kept = _dense_table(name, shaped, parents, child)
-    return _Cpf(table, kept, args, child)
-
-
-def _joint_conditional(
-    name: str,
-    mats: Sequence[sp.csr_matrix],
-    row_space: FactoredSpace,
-    parents: list[Fluent],
-    args: list[str],
-    state: Fluent,
-    child: Fluent,
-) -> _Cpf:
-    """CPF of a joint ``child`` from sparse per-action matrices."""
-    if row_space.size * len(mats) * len(child.values) <= DENSE_LIMIT:
-        return _conditional(name, [m.toarray() for m in mats], row_space, parents, args, child)
-    if len(parents) != 2:  # rows are a factored state: decode the flat rows into digits
-        table = _sparse_table(name, mats, state, parents[-1], child)
-        digits = row_space.decode(table.index[0])
-        index = [digits[:, i] for i in range(digits.shape[1])] + table.index[1:]
-        table = _Table(name, [*parents, child], index, table.values)
-    else:
-        table = _sparse_table(name, mats, parents[0], parents[1], child)
-    return _Cpf(table, list(range(len(parents))), args, child)
+    per_matrix = []
+    for matrix in mats:
+        margs = marginals(matrix, space, onehots)
+        if not factors(matrix, space, margs):
+            return None
+        per_matrix.append(margs)
+    return per_matrix
 
 
 def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
@@ -346,8 +210,12 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     flag = names.identifier("started") if started else ""
     first = names.identifier("first") if started else ""
 
-    state_factored, t_margs = _transitions_factor(model)
-    obs_factored, o_margs = _observations_factor(model)
+    b0_row = sp.csr_matrix(model.b0.reshape(1, -1))
+    t_margs = _per_variable(model.T, model.states)
+    if _per_variable([b0_row], model.states) is None:
+        t_margs = None  # per-variable INIT tables would lose b0's correlations
+    o_margs = _per_variable(model.O, model.observations)
+    state_factored, obs_factored = t_margs is not None, o_margs is not None
     state_space = _joint(model.states, state_factored, "state")
     obs_space = _joint(model.observations, obs_factored, "observation")
     # every fluent name first, so that no enum value can take one
@@ -362,33 +230,30 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     now = [f.name for f in states] + [action.name]
     primed = [f.name + "'" for f in states] + [action.name]
 
-    transition_cpfs: list[_Cpf] = []
+    transition_cpfs: list[Cpf] = []
     for i, fluent in enumerate(states):
         name = names.identifier(f"TRANS_{fluent.name}")
-        if state_factored:
-            assert t_margs is not None
-            cpf = _conditional(name, [m[i] for m in t_margs], state_space, parents, now, fluent)
+        if t_margs is not None:
+            cpf = conditional(name, [m[i] for m in t_margs], state_space, parents, now, fluent)
         else:
-            cpf = _joint_conditional(name, model.T, state_space, parents, now, fluent, fluent)
+            cpf = joint_conditional(name, model.T, state_space, parents, now, fluent)
         transition_cpfs.append(cpf)
 
-    observation_cpfs: list[_Cpf] = []
+    observation_cpfs: list[Cpf] = []
     for j, fluent in enumerate(observations):
         name = names.identifier(f"OBS_{fluent.name}")
-        if obs_factored:
-            assert o_margs is not None
-            cpf = _conditional(name, [m[j] for m in o_margs], state_space, parents, primed, fluent)
+        if o_margs is not None:
+            cpf = conditional(name, [m[j] for m in o_margs], state_space, parents, primed, fluent)
         else:
-            cpf = _joint_conditional(name, model.O, state_space, parents, primed, states[0], fluent)
+            cpf = joint_conditional(name, model.O, state_space, parents, primed, fluent)
         observation_cpfs.append(cpf)
 
     reward_shaped = model.R.reshape(*state_space.sizes, model.num_actions)
-    reward_table, reward_kept = _dense_table(
+    reward_table, reward_kept = dense_table(
         names.identifier("REWARD"), reward_shaped, parents, None
     )
-    reward_call = reward_table.call([now[i] for i in reward_kept])
 
-    init_tables: list[_Table] = []
+    init_tables: list[Table] = []
     if started:
         b0 = model.b0.reshape(state_space.sizes)
         for i, fluent in enumerate(states):
@@ -396,82 +261,32 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
             marginal = b0.sum(axis=axes) if axes else b0
             index = list(np.nonzero(marginal))
             init_tables.append(
-                _Table(
+                Table(
                     names.identifier(f"INIT_{fluent.name}"), [fluent], index, marginal[tuple(index)]
                 )
             )
     initial = state_space.decode(int(point[0])) if not started else np.zeros(len(states), int)
 
-    tables = [c.table for c in transition_cpfs + observation_cpfs] + [reward_table] + init_tables
-    domain_name = RDDL_NAMES.legal(model.name)
-
-    out = [f"// {model.name}: exported by pomdpc from a {model.num_states}-state POMDP"]
-    out.append(f"domain {domain_name} {{")
-    out.append("  requirements = { partially-observed, multivalued };")
-    out.append("  types {")
-    for f in (*states, action, *observations):
-        out.append(f"    {f.type_name} : {{{', '.join('@' + v for v in f.values)}}};")
-    out.append("  };")
-    out.append("  pvariables {")
-    out += ["    " + t.declaration() for t in tables]
-    if started:
-        out.append(f"    {flag} : {{ state-fluent, bool, default = false }};")
-        out.append(f"    {first} : {{ interm-fluent, bool }};")
-    for f, digit in zip(states, initial, strict=True):
-        out.append(f"    {f.name} : {{ state-fluent, {f.type_name}, default = {f.value(digit)} }};")
-    out.append(
-        f"    {action.name} : {{ action-fluent, {action.type_name}, default = {action.value(0)} }};"
+    pieces = _Pieces(
+        name=RDDL_NAMES.legal(model.name),
+        comment=f"{model.name}: exported by pomdpc from a {model.num_states}-state POMDP",
+        states=states,
+        action=action,
+        observations=observations,
+        transitions=transition_cpfs,
+        sensing=observation_cpfs,
+        reward=reward_table,
+        reward_call=reward_table.call([now[i] for i in reward_kept]),
+        inits=init_tables,
+        flag=flag,
+        first=first,
+        initial=[int(d) for d in initial],
+        horizon=int(horizon),
+        discount=model.discount,
     )
-    for f in observations:
-        out.append(f"    {f.name} : {{ observ-fluent, {f.type_name} }};")
-    out.append("  };")
-    out.append("  cpfs {")
-    if started:
-        out.append(f"    {first} = ~{flag};")
-        out.append(f"    {flag}' = true;")
-    for cpf, init in zip(transition_cpfs, init_tables or [None] * len(states), strict=True):
-        dynamics = cpf.discrete()
-        if init is not None:
-            start = _Cpf(init, [], [], cpf.child).discrete()
-            dynamics = f"if (~{flag}) then {start}\n      else {dynamics}"
-        out.append(f"    {cpf.child.name}' = {dynamics};")
-    for cpf in observation_cpfs:
-        sensing = cpf.discrete()
-        if started:
-            sensing = f"if ({first}) then {cpf.child.value(0)}\n      else {sensing}"
-        out.append(f"    {cpf.child.name} = {sensing};")
-    out.append("  };")
-    out.append(
-        f"  reward = if ({flag}) then {reward_call} else 0.0;"
-        if started
-        else f"  reward = {reward_call};"
-    )
-    out.append("}")
-    domain = "\n".join(out) + "\n"
-
-    nf_name, inst_name = f"{domain_name}_nf", f"{domain_name}_inst"
-    ins = [f"// {model.name}: parameters and instance (domain in {domain_name}{DOMAIN_SUFFIX})"]
-    ins.append(f"non-fluents {nf_name} {{")
-    ins.append(f"  domain = {domain_name};")
-    ins.append("  non-fluents {")
-    for t in tables:
-        ins += t.entries()
-    ins.append("  };")
-    ins.append("}")
-    ins.append(f"instance {inst_name} {{")
-    ins.append(f"  domain = {domain_name};")
-    ins.append(f"  non-fluents = {nf_name};")
-    if not started:
-        values = " ".join(f"{f.name} = {f.value(d)};" for f, d in zip(states, initial, strict=True))
-        ins.append(f"  init-state {{ {values} }};")
-    ins.append("  max-nondef-actions = 1;")
-    ins.append(f"  horizon = {int(horizon)};")
-    ins.append(f"  discount = {positional(model.discount)};")
-    ins.append("}")
-    instance = "\n".join(ins) + "\n"
     return RddlExport(
-        domain,
-        instance,
+        _domain_text(pieces),
+        _instance_text(pieces),
         tuple(states),
         state_space,
         tuple(observations),
@@ -479,6 +294,87 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
         action,
         started,
     )
+
+
+@dataclass
+class _Pieces:
+    """Everything the two RDDL texts are assembled from."""
+
+    name: str
+    comment: str
+    states: list[Fluent]
+    action: Fluent
+    observations: list[Fluent]
+    transitions: list[Cpf]
+    sensing: list[Cpf]
+    reward: Table
+    reward_call: str
+    inits: list[Table]  # empty for a point b0
+    flag: str  # the 'started' fluent, "" for a point b0
+    first: str  # the interm fluent 'first', "" for a point b0
+    initial: list[int]  # default value index of each state fluent
+    horizon: int
+    discount: float
+
+    @property
+    def tables(self) -> list[Table]:
+        return [c.table for c in self.transitions + self.sensing] + [self.reward, *self.inits]
+
+
+def _domain_text(p: _Pieces) -> str:
+    out = [f"// {p.comment}", f"domain {p.name} {{"]
+    out.append("  requirements = { partially-observed, multivalued };")
+    out.append("  types {")
+    for f in (*p.states, p.action, *p.observations):
+        out.append(f"    {f.type_name} : {{{', '.join('@' + v for v in f.values)}}};")
+    out.append("  };")
+    out.append("  pvariables {")
+    out += ["    " + t.declaration() for t in p.tables]
+    if p.flag:
+        out.append(f"    {p.flag} : {{ state-fluent, bool, default = false }};")
+        out.append(f"    {p.first} : {{ interm-fluent, bool }};")
+    for f, digit in zip(p.states, p.initial, strict=True):
+        out.append(f"    {f.name} : {{ state-fluent, {f.type_name}, default = {f.value(digit)} }};")
+    act = p.action
+    out.append(f"    {act.name} : {{ action-fluent, {act.type_name}, default = {act.value(0)} }};")
+    out += [f"    {f.name} : {{ observ-fluent, {f.type_name} }};" for f in p.observations]
+    out.append("  };")
+    out.append("  cpfs {")
+    if p.flag:
+        out += [f"    {p.first} = ~{p.flag};", f"    {p.flag}' = true;"]
+    for cpf, init in zip(p.transitions, p.inits or [None] * len(p.states), strict=True):
+        dynamics = cpf.discrete()
+        if init is not None:
+            start = Cpf(init, [], [], cpf.child).discrete()
+            dynamics = f"if (~{p.flag}) then {start}\n      else {dynamics}"
+        out.append(f"    {cpf.child.name}' = {dynamics};")
+    for cpf in p.sensing:
+        sensing = cpf.discrete()
+        if p.flag:
+            sensing = f"if ({p.first}) then {cpf.child.value(0)}\n      else {sensing}"
+        out.append(f"    {cpf.child.name} = {sensing};")
+    out.append("  };")
+    reward = f"if ({p.flag}) then {p.reward_call} else 0.0" if p.flag else p.reward_call
+    out += [f"  reward = {reward};", "}"]
+    return "\n".join(out) + "\n"
+
+
+def _instance_text(p: _Pieces) -> str:
+    nf_name = f"{p.name}_nf"
+    out = [f"// {p.comment}; the domain is in {p.name}{DOMAIN_SUFFIX}"]
+    out += [f"non-fluents {nf_name} {{", f"  domain = {p.name};", "  non-fluents {"]
+    for t in p.tables:
+        out += t.entries()
+    out += ["  };", "}", f"instance {p.name}_inst {{", f"  domain = {p.name};"]
+    out.append(f"  non-fluents = {nf_name};")
+    if not p.flag:
+        pairs = zip(p.states, p.initial, strict=True)
+        out.append(f"  init-state {{ {' '.join(f'{f.name} = {f.value(d)};' for f, d in pairs)} }};")
+    out.append("  max-nondef-actions = 1;")
+    out.append(f"  horizon = {p.horizon};")
+    out.append(f"  discount = {positional(p.discount)};")
+    out.append("}")
+    return "\n".join(out) + "\n"
 
 
 def instance_path(domain_path: str | os.PathLike[str]) -> Path:

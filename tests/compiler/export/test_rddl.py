@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from compiler.errors import ValidationError
-from compiler.export import rddl
+from compiler.export import rddl, rddl_tables
 from compiler.model import Model
 from compiler.space import FactoredSpace
 from tests.compiler.export.export_cases import (
@@ -162,4 +162,15 @@ def test_single_valued_spaces_and_constant_reward(tmp_path):
     )
     export, env = make_env(model, tmp_path)
     assert "REWARD = -1.0;" in export.instance
+    step_every_action(model, export, env)
+
+
+@pytest.mark.parametrize("model", [tiger(), valve2()], ids=["joint-state", "factored-state"])
+def test_tables_written_straight_from_sparse_matrices(model, tmp_path, monkeypatch):
+    """Joint tables too big to densify keep every parent and still compile and step."""
+    monkeypatch.setattr(rddl_tables, "DENSE_LIMIT", 0)
+    export, env = make_env(model, tmp_path)
+    declared = dict(re.findall(r"(\w+)\(([\w, ]+)\) : \{ non-fluent", export.domain))
+    state_types = ", ".join(f.type_name for f in export.states)
+    assert declared["OBS_" + export.observations[0].name].startswith(state_types + ", ")
     step_every_action(model, export, env)
