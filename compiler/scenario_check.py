@@ -32,24 +32,26 @@ from .model import Model
 ROLE = {"T": "from state", "O": "at end state"}
 
 
-def bad_rows(model: Model, table: str, atol: float) -> list[tuple[int, int, float]]:
-    """``(action, row, row_sum)`` of every row of ``T`` or ``O`` not summing to 1.
+def bad_rows(model: Model, table: str, atol: float) -> tuple[tuple[int, int, float] | None, int]:
+    """The first ``(action, row, row_sum)`` of ``T`` or ``O`` not summing to 1, and how many.
 
     Examples
     --------
     >>> import numpy as np
     >>> from compiler.space import FactoredSpace
-    >>> S = FactoredSpace.flat(["a"]); A = FactoredSpace.flat(["go"], "action")
-    >>> m = Model(S, A, S, [np.eye(1)], [np.zeros((1, 1))], np.zeros((1, 1)), [1.0], 0.9)
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> m = Model(S, A, S, [np.eye(2)], [np.zeros((2, 2))], np.zeros((2, 1)), [1.0, 0], 0.9)
     >>> bad_rows(m, "O", 1e-9)
-    [(0, 0, 0.0)]
+    ((0, 0, 0.0), 2)
     """
-    found = []
+    first, count = None, 0
     for action, matrix in enumerate(model.T if table == "T" else model.O):
         sums = np.asarray(matrix.sum(axis=1)).ravel()
-        for row in np.flatnonzero(np.abs(sums - 1.0) > atol):
-            found.append((action, int(row), float(sums[row])))
-    return found
+        off = np.flatnonzero(np.abs(sums - 1.0) > atol)
+        if off.size and first is None:
+            first = (action, int(off[0]), float(sums[off[0]]))
+        count += int(off.size)
+    return first, count
 
 
 def row_writers(model: Model, ops: Sequence[Op], table: str, action: int, row: int) -> list[Op]:
@@ -165,11 +167,11 @@ def check_rows(model: Model, ops: Sequence[Op], fallback: Location, *, atol: flo
                 fallback=fallback,
                 hint="probabilities must not be negative: check 'add' ops and 'values' blocks",
             )
-        found = bad_rows(model, table, atol)
-        if not found:
+        first, count = bad_rows(model, table, atol)
+        if first is None:
             continue
-        action, row, total = found[0]
-        others = f"; {len(found) - 1} more {table} rows are off" if len(found) > 1 else ""
+        action, row, total = first
+        others = f"; {count - 1} more {table} rows are off" if count > 1 else ""
         subject = f"{_row_subject(model, table, action, row)} sums to {total:.12g}, not 1"
         raise _row_error(
             model,
