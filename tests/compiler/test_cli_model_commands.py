@@ -5,12 +5,12 @@ import re
 
 import numpy as np
 import pytest
+from conftest import PROJECT
 
 from compiler.cli import main
 from compiler.io import load_model
 from compiler.model import Model
 from compiler.space import FactoredSpace
-from tests.conftest import PROJECT
 
 TIGER = PROJECT / "scenarios" / "tiger.yaml"
 DELIVERY = PROJECT / "scenarios" / "delivery.yaml"

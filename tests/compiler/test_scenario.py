@@ -6,6 +6,7 @@ import types
 import numpy as np
 import pytest
 import yaml
+from conftest import BENCHMARK_MODELS, PROJECT, needs_shared
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -16,7 +17,6 @@ from compiler.scenario_ops import parse_pattern
 from compiler.space import FactoredSpace, Variable
 from compiler.validate import check_model, errors
 from compiler.yaml_lines import parse_yaml
-from tests.conftest import BENCHMARK_MODELS, PROJECT, needs_shared
 
 TIGER = PROJECT / "scenarios" / "tiger.yaml"
 DELIVERY = PROJECT / "scenarios" / "delivery.yaml"

@@ -3,10 +3,10 @@
 import importlib.util
 
 import yaml
+from conftest import PROJECT
 
 from compiler.scenario import compile_text
 from compiler.validate import check_model, errors
-from tests.conftest import PROJECT
 
 
 def load_benchmark():
