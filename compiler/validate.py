@@ -129,7 +129,8 @@ def check_model(
     reachability : bool
         Also look for unreachable states and never-emitted observations (warnings).
     explain : bool
-        For models carrying lower-tier provenance, name the ops that wrote each bad row.
+        For models carrying lower-tier provenance, name the ops that wrote each bad row
+        (for the first ``max_reports`` bad rows of the model).
     max_reports : int
         Per check, report at most this many offending rows by name, then count the rest.
 
@@ -150,9 +151,10 @@ def check_model(
     warning: observation 'b' never emitted from a reachable state under any action
     """
     found: list[Diagnostic] = []
+    explainer = _Explainer(model, max_reports if explain else 0)
     for a in range(model.num_actions):
         for kind, matrix in (("T", model.T[a]), ("O", model.O[a])):
-            found += _check_rows(model, kind, a, matrix, atol, explain, max_reports)
+            found += _check_rows(model, kind, a, matrix, atol, explainer, max_reports)
     found += _check_rewards(model, max_reports)
     found += _check_belief(model, atol)
     if not 0.0 < model.discount <= 1.0:
@@ -181,7 +183,7 @@ def _check_rows(
     a: int,
     matrix: sp.csr_matrix,
     atol: float,
-    explain: bool,
+    explainer: _Explainer,
     max_reports: int,
 ) -> list[Diagnostic]:
     action = model.actions.name(a)
@@ -202,7 +204,7 @@ def _check_rows(
                     a,
                     int(r),
                     int(c),
-                    explain,
+                    explainer,
                     code,
                     f"{kind} entry of state '{model.states.name(r)}', {what} "
                     f"'{col_space.name(c)}' under action '{action}' is {v:g}",
@@ -219,7 +221,7 @@ def _check_rows(
                 a,
                 int(r),
                 None,
-                explain,
+                explainer,
                 "row-sum",
                 f"{kind} row of state '{model.states.name(r)}' under action '{action}' sums to "
                 f"{sums[r]:.10g}, not 1",
@@ -235,29 +237,41 @@ def _row_diagnostic(
     a: int,
     row: int,
     col: int | None,
-    explain: bool,
+    explainer: _Explainer,
     code: str,
     message: str,
 ) -> Diagnostic:
-    ops: tuple[str, ...] = ()
-    location = None
-    if explain and model.provenance:
-        steps = _trace(model, kind, a, row, col)
-        ops = tuple(_describe_op(step) for step in steps)
-        if steps:
-            location = steps[-1].op.source
+    ops, location = explainer.explain(kind, a, row, col)
     return Diagnostic(
         "error", code, message, kind, model.actions.name(a), model.states.name(row), location, ops
     )
 
 
-def _trace(model: Model, kind: str, a: int, row: int, col: int | None):  # noqa: ANN202
-    from .lower import trace_entry  # lazy: validate also serves models read from files
+class _Explainer:
+    """Names the ops that wrote a bad row, for the first ``budget`` bad rows of a model.
 
-    try:
-        return trace_entry(model, kind, a, row, col)
-    except Exception:  # noqa: BLE001 - provenance not from the lower tier: no explanation
-        return []
+    Each explanation replays the ops on one row (cheap, but not free at 10^5 states), so a
+    badly broken model is explained for its first rows only.
+    """
+
+    def __init__(self, model: Model, budget: int):
+        self.model = model
+        self.budget = budget if model.provenance else 0
+
+    def explain(
+        self, kind: str, a: int, row: int, col: int | None
+    ) -> tuple[tuple[str, ...], Location | None]:
+        if self.budget <= 0:
+            return (), None
+        self.budget -= 1
+        from .lower import trace_entry  # lazy: validate also serves models read from files
+
+        try:
+            steps = trace_entry(self.model, kind, a, row, col)
+        except Exception:  # noqa: BLE001 - provenance not from the lower tier: no explanation
+            return (), None
+        location = steps[-1].op.source if steps else None
+        return tuple(_describe_op(step) for step in steps), location
 
 
 def _describe_op(step) -> str:  # noqa: ANN001

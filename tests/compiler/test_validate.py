@@ -161,3 +161,13 @@ def test_a_label_that_holds_nowhere_is_a_warning():
     m = model()
     m.labels["goal"] = np.zeros(3, dtype=bool)
     assert messages(m, "warning") == ["label 'goal' holds in no state"]
+
+
+def test_only_the_first_bad_rows_are_explained():
+    states = FactoredSpace.numbered(30, "s")
+    actions = FactoredSpace.flat(["a", "b"], "action")
+    ops = [Op("add", "T", params={"value": 0.1}, source=Location("big.yaml", 2, 3))]
+    m = compile_ops(states, actions, FactoredSpace.flat(["o"], "z"), ops, b0="*", discount=0.9)
+    rows = [d for d in check_model(m, max_reports=5) if d.code == "row-sum" and d.table == "T"]
+    assert len(rows) == 10  # 5 reported per action
+    assert [bool(d.ops) for d in rows] == [True] * 5 + [False] * 5
