@@ -57,7 +57,7 @@ import numpy as np
 from .errors import Location, ScenarioError
 from .lower import Op, compile_ops
 from .model import Model
-from .scenario_check import check_rows
+from .scenario_check import check_observed, check_rows
 from .scenario_ops import (
     ScenarioSpaces,
     expand_rules,
@@ -72,6 +72,7 @@ from .scenario_spaces import (
     parse_name,
     parse_observations,
     parse_variables,
+    variable_locations,
 )
 from .space import FactoredSpace, Pattern
 from .yaml_lines import YamlNode, load_yaml, parse_yaml
@@ -119,6 +120,8 @@ class Scenario:
     description : str
     location : Location
         Where the document starts (for errors that belong to no single op).
+    variable_locations : dict of str to Location
+        Where each state variable was defined.
     """
 
     path: str
@@ -131,6 +134,7 @@ class Scenario:
     labels: dict[str, Pattern] = field(default_factory=dict)
     description: str = ""
     location: Location = Location("<string>", 1, 1)
+    variable_locations: dict[str, Location] = field(default_factory=dict)
 
 
 def _discount(node: YamlNode | None, root: YamlNode) -> float:
@@ -197,7 +201,8 @@ def scenario_from_node(root: YamlNode, path: str) -> Scenario:
         sense = root["sense"].as_name("sense")
         if sense not in SENSES:
             raise root["sense"].error(f"sense must be 'reward' or 'cost', not '{sense}'")
-    states = parse_variables(_variables_node(root), "variable")
+    variables_node = _variables_node(root)
+    states = parse_variables(variables_node, "variable")
     actions = _actions(root, path)
     observations = parse_observations(root.get("observations"), states)
     spaces = ScenarioSpaces(states, actions, observations)
@@ -218,6 +223,7 @@ def scenario_from_node(root: YamlNode, path: str) -> Scenario:
         labels=parse_labels(root.get("labels"), states),
         description=description,
         location=root.location,
+        variable_locations=variable_locations(variables_node),
     )
 
 
@@ -288,6 +294,7 @@ def compile_scenario(scenario: Scenario, *, check: bool = True) -> Model:
     )
     if check:
         check_rows(model, scenario.ops, scenario.location, atol=ROW_ATOL)
+        check_observed(model, scenario.variable_locations, scenario.location)
     return model
 
 

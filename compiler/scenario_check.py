@@ -183,3 +183,73 @@ def check_rows(model: Model, ops: Sequence[Op], fallback: Location, *, atol: flo
             hint="fix the values or add a 'normalize' op after them",
             hint_unwritten="add ops for it, or a 'normalize' op",
         )
+
+
+def unrevealed_observed(model: Model) -> tuple[str, int, int, int, int] | None:
+    """A variable marked ``observed`` that some observation does not reveal, or None.
+
+    A fully observed variable must be known after every step: each observation an action
+    emits must come from end states that agree on the variable's value. Returns
+    ``(variable, action, observation, state_a, state_b)`` for the first violation, the two
+    end states emitting that observation with different values.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.space import FactoredSpace, Variable
+    >>> S = FactoredSpace([Variable("door", ("open", "shut"), observed=True)])
+    >>> A = FactoredSpace.flat(["go"], "action"); Z = FactoredSpace.flat(["beep"], "obs")
+    >>> m = Model(S, A, Z, [np.eye(2)], [np.ones((2, 1))], np.zeros((2, 1)), [1.0, 0], 0.9)
+    >>> unrevealed_observed(m)
+    ('door', 0, 0, 0, 1)
+    """
+    for position, variable in enumerate(model.states.variables):
+        if not variable.observed:
+            continue
+        stride, size = int(model.states.strides[position]), int(model.states.sizes[position])
+        for action, matrix in enumerate(model.O):
+            coo = matrix.tocoo()
+            if coo.nnz == 0:
+                continue
+            digits = (coo.row // stride) % size
+            low = np.full(matrix.shape[1], size, dtype=np.int64)
+            high = np.full(matrix.shape[1], -1, dtype=np.int64)
+            np.minimum.at(low, coo.col, digits)
+            np.maximum.at(high, coo.col, digits)
+            mixed = np.flatnonzero((high >= 0) & (low != high))
+            if mixed.size:
+                obs = int(mixed[0])
+                emitting = coo.row[coo.col == obs]
+                emitting_digits = (emitting // stride) % size
+                first = int(emitting[emitting_digits == low[obs]][0])
+                second = int(emitting[emitting_digits == high[obs]][0])
+                return variable.name, action, obs, first, second
+    return None
+
+
+def check_observed(model: Model, locations: dict[str, Location], fallback: Location) -> None:
+    """Refuse a variable marked ``observed: true`` that the observation model does not reveal.
+
+    Parameters
+    ----------
+    model : Model
+    locations : dict of str to Location
+        Where each state variable was defined (the error points there).
+    fallback : Location
+        Used for variables without a known location.
+    """
+    found = unrevealed_observed(model)
+    if found is None:
+        return
+    name, action, obs, first, second = found
+    position = model.states.position(name)
+    value_of = model.states.variables[position].values
+    digits = model.states.decode(np.array([first, second]))[:, position]
+    raise ScenarioError(
+        f"variable '{name}' is marked observed, but under action "
+        f"'{model.actions.name(action)}' observation '{model.observations.name(obs)}' comes "
+        f"from states with {name} '{value_of[digits[0]]}' ('{model.states.name(first)}') and "
+        f"'{value_of[digits[1]]}' ('{model.states.name(second)}')",
+        locations.get(name, fallback),
+        f"observe '{name}' exactly (e.g. an identity metric) or drop 'observed: true'",
+    )

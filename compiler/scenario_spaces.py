@@ -119,6 +119,20 @@ def parse_variables(node: YamlNode, what: str) -> FactoredSpace:
     return FactoredSpace(variables)
 
 
+def variable_locations(node: YamlNode) -> dict[str, Location]:
+    """Where each variable of a (checked) variables section was defined.
+
+    Examples
+    --------
+    >>> from compiler.yaml_lines import parse_yaml
+    >>> {k: str(v) for k, v in variable_locations(parse_yaml("a: [x]\\nb: [y]", "f")).items()}
+    {'a': 'f:1:1', 'b': 'f:2:1'}
+    """
+    if node.is_mapping:
+        return dict(node.key_locations)
+    return {item["name"].text.strip(): item.location for item in node.items()}
+
+
 def _key_node(mapping: YamlNode, key: str) -> YamlNode:
     """A scalar node standing for a mapping key (so keys get the same name checks)."""
     return YamlNode("scalar", key, mapping.key_locations[key], key)
