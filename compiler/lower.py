@@ -62,6 +62,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
@@ -257,7 +258,7 @@ def compile_ops(
         if _is_mask(value, states):
             masks[key] = np.asarray(value, dtype=bool)
         else:
-            masks[key] = _read(f"label '{key}'", lambda value=value: states.mask(value))
+            masks[key] = _read(f"label '{key}'", functools.partial(states.mask, value))
     return Model(
         states=states,
         actions=actions,

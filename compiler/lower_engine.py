@@ -20,6 +20,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -106,7 +107,7 @@ class Engine:
                 states=self.states,
                 observations=self.observations,
                 action_space=self.actions,
-                other_table=lambda b, name=op.table: self.table(name, b),
+                other_table=functools.partial(self.table, op.table),
                 row_subset=subset,
                 op_rows=selected,
                 shared=shared,
@@ -168,9 +169,9 @@ def _check_op(op: Op, index: int) -> None:
     if op.table not in TABLES:
         raise op_error(op, index, f"unknown table '{op.table}'", "expected 'T', 'O' or 'R'")
     if op.table not in spec.tables:
-        allowed = ", ".join(spec.tables)
+        tables = ", ".join(spec.tables)
         raise op_error(
-            op, index, f"'{op.function}' cannot edit table {op.table}", f"it works on {allowed}"
+            op, index, f"'{op.function}' cannot edit table {op.table}", f"it works on {tables}"
         )
     if not isinstance(op.params, Mapping):
         raise op_error(op, index, "params must be a mapping")

@@ -175,7 +175,7 @@ class SparseTable:
         return np.bincount(rows, weights=self.values, minlength=self.n_rows)
 
     # -- writing ---------------------------------------------------------------------
-    def merge(self, keys: np.ndarray, values: np.ndarray, mode: MergeMode) -> None:
+    def merge(self, keys: np.ndarray, values: np.ndarray | float, mode: MergeMode) -> None:
         """Combine ``values`` into the entries at sorted unique ``keys``.
 
         ``"set"`` overwrites, ``"add"`` adds, ``"multiply"`` multiplies the stored value (an

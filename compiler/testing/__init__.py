@@ -174,7 +174,7 @@ def assert_entry(
         raise ValueError(f"unknown table {table!r}; expected 'T', 'O' or 'R'")
     names, expected = entry[:-1], entry[-1] if entry else None
     form = ENTRY_FORMS[table]
-    if len(names) != len(form) or isinstance(expected, str):
+    if len(names) != len(form) or expected is None or isinstance(expected, str):
         usage = ", ".join(form)
         raise ValueError(
             f"assert_entry(model, {table!r}, {usage}, value) takes "
@@ -195,6 +195,8 @@ def describe_entry(model: Model, table: str, names: tuple) -> str:  # noqa: ANN0
     """``T[greet] from 'R1|Facing' to 'R1|Greeted'`` for an entry named as in assert_entry."""
     table, action, row, col = _resolve(model, table, names)
     act = model.actions.name(action)
+    if col is None:
+        return f"R[{act}] at state '{model.states.name(row)}'"
     if table == "T":
         return f"T[{act}] from '{model.states.name(row)}' to '{model.states.name(col)}'"
     if table == "O":
@@ -202,7 +204,7 @@ def describe_entry(model: Model, table: str, names: tuple) -> str:  # noqa: ANN0
             f"O[{act}] at end state '{model.states.name(row)}', observation "
             f"'{model.observations.name(col)}'"
         )
-    return f"R[{act}] at state '{model.states.name(row)}'"
+    raise ValueError(f"unknown table {table!r}")
 
 
 def _resolve(model: Model, table: str, names: tuple) -> tuple[str, int, int, int | None]:  # noqa: ANN001
