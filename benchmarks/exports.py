@@ -3,8 +3,8 @@ how long the external validators take on the benchmarks the test suite leaves ou
 
 Part 1 compiles the 10^4-state scenario of ``benchmarks/compile_scaling.py`` (four ordered
 variables of ten values, local dynamics, two noisy sensors) with the real compiler, then
-times every writer in :data:`compiler.io.WRITERS` that is available, printing the wall time,
-the files' total size and what the writer made of the model.
+times every writer in :data:`compiler.io.WRITERS` that is available, printing the wall and
+CPU time (the CPU time is the fair figure on a busy machine) and the files' total size.
 
 Part 2 (``--validators``) times pyRDDLGym's ``make`` on the classic benchmarks whose joint
 RDDL grounding (|S|^2 |A| non-fluent entries) exceeds the test suite's limit, and stormpy's
@@ -61,7 +61,7 @@ def files_written(folder: Path, stem: str) -> list[Path]:
     return sorted(p for p in folder.iterdir() if p.name.startswith(stem))
 
 
-def export_table(model: Model, folder: Path) -> list[tuple[str, float, int, int]]:
+def export_table(model: Model, folder: Path) -> list[tuple[str, float, float, int, int]]:
     rows = []
     for name in io.WRITERS:
         try:
@@ -71,13 +71,14 @@ def export_table(model: Model, folder: Path) -> list[tuple[str, float, int, int]
             continue
         out = folder / name
         out.mkdir()
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             write(model, out / f"{model.name}{suffix}")
-        elapsed = time.perf_counter() - start
+        elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
         written = files_written(out, model.name)
-        rows.append((name, elapsed, sum(p.stat().st_size for p in written), len(written)))
+        size = sum(p.stat().st_size for p in written)
+        rows.append((name, elapsed, cpu, size, len(written)))
     return rows
 
 
@@ -138,9 +139,9 @@ def main(argv: list[str] | None = None) -> None:
             f"{model.num_observations} observations, nnz T {model.nnz_T}, nnz O {model.nnz_O} "
             f"(compiled in {compile_seconds:.1f} s)\n"
         )
-        print("| format | seconds | MB written | files |\n|---|---|---|---|")
-        for name, seconds, size, count in export_table(model, folder):
-            print(f"| {name} | {seconds:.2f} | {size / 1e6:.1f} | {count} |")
+        print("| format | wall s | CPU s | MB written | files |\n|---|---|---|---|---|")
+        for name, seconds, cpu, size, count in export_table(model, folder):
+            print(f"| {name} | {seconds:.2f} | {cpu:.2f} | {size / 1e6:.1f} | {count} |")
         if not args.validators:
             return
         print("\n| benchmark | validator | result |\n|---|---|---|")

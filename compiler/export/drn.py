@@ -41,6 +41,7 @@ state 1 {1}
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -159,6 +160,41 @@ def _row_blocks(matrix: sp.csr_matrix, offset: int, header: list[str]) -> list[s
     return [header[s] + "".join(lines[ptr[s] : ptr[s + 1]]) for s in range(matrix.shape[0])]
 
 
+def _chunks(model: Model) -> Iterator[str]:
+    """The DRN text in pieces (a big product is streamed, never joined in memory)."""
+    model = normalised(model, "drn")
+    layout = product_layout(model)
+    actions = DRN_NAMES.unique(model.actions.names(), {START_ACTION})
+    label_names = DRN_NAMES.unique(model.labels, {"init"})
+    state_labels = [""] * model.num_states
+    for original, mangled in zip(model.labels, label_names, strict=True):
+        for s in np.flatnonzero(model.labels[original]).tolist():
+            state_labels[s] += " " + mangled
+
+    blocks = []  # blocks[a][s]: the text of action a in any (s, .) state
+    for a, name in enumerate(actions):
+        costs = (-model.R[:, a] + 0.0).tolist()
+        header = [f"\taction {name} [{c!r}]\n" for c in costs]
+        blocks.append(_row_blocks(_successors(model, layout, a), layout.first_pair, header))
+    bodies = ["".join(per_state) for per_state in zip(*blocks, strict=True)]
+    del blocks
+
+    yield (
+        "// exported by pomdpc: the POMDP with observations folded into states\n"
+        "@type: POMDP\n@value_type: double\n@parameters\n\n"
+        f"@reward_models\n{REWARD_MODEL}\n"
+        f"@nr_states\n{layout.num_states}\n@nr_choices\n{layout.num_choices}\n@model\n"
+        f"state 0 {{0}} init\n\taction {START_ACTION} [0.0]\n"
+    )
+    yield "".join(
+        f"\t\t{1 + i} : {float(model.b0[s])!r}\n" for i, s in enumerate(layout.start_states)
+    )
+    observation = layout.observation().tolist()
+    for drn_id, s in enumerate(layout.model_state().tolist()[1:], start=1):
+        yield f"state {drn_id} {{{observation[drn_id]}}}{state_labels[s]}\n"
+        yield bodies[s]
+
+
 def to_drn(model: Model) -> str:
     """The DRN text of ``model`` (see the module docstring for the layout).
 
@@ -176,35 +212,7 @@ def to_drn(model: Model) -> str:
     compiler.errors.ValidationError
         If a row of T or O is not a distribution.
     """
-    model = normalised(model, "drn")
-    layout = product_layout(model)
-    actions = DRN_NAMES.unique(model.actions.names(), {START_ACTION})
-    taken = {"init"}
-    label_names = dict(zip(model.labels, DRN_NAMES.unique(model.labels, taken), strict=True))
-    state_labels = [""] * model.num_states
-    for original, mangled in label_names.items():
-        for s in np.flatnonzero(model.labels[original]).tolist():
-            state_labels[s] += " " + mangled
-
-    blocks = []  # blocks[a][s]: the text of action a in any (s, .) state
-    for a, name in enumerate(actions):
-        costs = (-model.R[:, a] + 0.0).tolist()
-        header = [f"\taction {name} [{c!r}]\n" for c in costs]
-        blocks.append(_row_blocks(_successors(model, layout, a), layout.first_pair, header))
-
-    out = [
-        "// exported by pomdpc: the POMDP with observations folded into states\n",
-        "@type: POMDP\n@value_type: double\n@parameters\n\n",
-        f"@reward_models\n{REWARD_MODEL}\n",
-        f"@nr_states\n{layout.num_states}\n@nr_choices\n{layout.num_choices}\n@model\n",
-        f"state 0 {{0}} init\n\taction {START_ACTION} [0.0]\n",
-    ]
-    out += [f"\t\t{1 + i} : {float(model.b0[s])!r}\n" for i, s in enumerate(layout.start_states)]
-    observation = layout.observation()
-    for drn_id, s in enumerate(layout.model_state().tolist()[1:], start=1):
-        out.append(f"state {drn_id} {{{observation[drn_id]}}}{state_labels[s]}\n")
-        out += [blocks[a][s] for a in range(model.num_actions)]
-    return "".join(out)
+    return "".join(_chunks(model))
 
 
 def write(model: Model, path: str | os.PathLike[str]) -> None:
@@ -227,6 +235,8 @@ def write(model: Model, path: str | os.PathLike[str]) -> None:
     >>> write(m, out); out.read_text().count("state ")
     5
     """
-    text = to_drn(model)
+    chunks = _chunks(model)
+    first = next(chunks)  # checks the model before any file is created
     with atomic_text(path) as handle:
-        handle.write(text)
+        handle.write(first)
+        handle.writelines(chunks)
