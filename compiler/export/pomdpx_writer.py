@@ -37,6 +37,9 @@ _RESERVED = frozenset(
 )
 POMDPX_NAMES = NameRule(invalid=r"[^A-Za-z0-9_.\-]+", strip="", reserved=_RESERVED)
 NAMES_HEADER = "pomdpc-names:"
+#: two numbers closer than this are equal when recovering structure (parents, identity): the
+#: read-back model then equals the written one within Model.allclose's default tolerance
+ATOL = 1e-12
 #: largest dense conditional table (numbers) built to find a variable's true parents
 DENSE_LIMIT = 20_000_000
 
@@ -74,7 +77,7 @@ def _factored(matrices: list[sp.csr_matrix], space: FactoredSpace) -> bool:
     if space.is_flat:
         return True
     onehots = indicators(space)
-    return all(factors(m, space, marginals(m, space, onehots)) for m in matrices)
+    return all(factors(m, space, marginals(m, space, onehots), atol=ATOL) for m in matrices)
 
 
 def _document(model: Model) -> Iterator[str]:
@@ -196,7 +199,7 @@ def _conditional(
     if len(per_action) * int(np.prod(sizes)) * n_child > DENSE_LIMIT:
         return [action, *state_axes], sp.csr_matrix(sp.vstack(per_action))
     dense = np.stack([m.toarray() for m in per_action]).reshape(len(per_action), *sizes, n_child)
-    kept, reduced = drop_independent_axes(dense, 1 + len(sizes))
+    kept, reduced = drop_independent_axes(dense, 1 + len(sizes), atol=ATOL)
     axes = [action, *state_axes]
     parents = [axes[k] for k in kept]
     if own is not None and (1 + own) in kept and kept[-1] != 1 + own:
@@ -250,14 +253,14 @@ def _block(
 ) -> Iterator[str]:
     """Entries of a dense table over ``(parents..., child)``: ``*`` for the parents it does
     not depend on, ``identity`` where the child copies ``own``."""
-    kept, reduced = drop_independent_axes(table, len(parents))
+    kept, reduced = drop_independent_axes(table, len(parents), atol=ATOL)
     template: list[str | None] = prefix + ["*"] * len(parents)
     for k in kept:
         template[len(prefix) + k] = None
     kept_parents = [parents[k] for k in kept]
     n_child = table.shape[-1]
     if own is not None and kept_parents == [own] and reduced.shape == (n_child, n_child):
-        if np.array_equal(reduced, np.eye(n_child)):
+        if np.allclose(reduced, np.eye(n_child), rtol=0.0, atol=ATOL):
             yield _entry([t or "-" for t in template] + ["-"], "identity", "ProbTable")
             return
     rows = sp.csr_matrix(np.atleast_1d(reduced).reshape(-1, n_child))
@@ -271,7 +274,7 @@ def _is_identity(rows: sp.csr_matrix, n: int) -> bool:
     return bool(
         np.array_equal(np.diff(rows.indptr), np.ones(rows.shape[0], dtype=rows.indptr.dtype))
         and np.array_equal(rows.indices, np.arange(rows.shape[0]) % n)
-        and np.all(rows.data == 1.0)
+        and np.allclose(rows.data, 1.0, rtol=0.0, atol=ATOL)
     )
 
 
@@ -317,7 +320,7 @@ def _reward(model: Model, action: Axis, prev: list[Axis], reward_name: str) -> I
     """One Func over the action and the state variables R depends on."""
     sizes = [len(p.values) for p in prev]
     table = model.R.T.reshape(model.num_actions, *sizes, 1)  # action, state axes..., value
-    kept, reduced = drop_independent_axes(table, 1 + len(sizes))
+    kept, reduced = drop_independent_axes(table, 1 + len(sizes), atol=ATOL)
     axes = [action, *prev]
     parents = [axes[k] for k in kept]
     if not kept or kept[0] != 0:  # keep the action: SARSOP wants a parent, and it is cheap
