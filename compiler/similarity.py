@@ -88,9 +88,12 @@ def phonetic_distance(a: str, b: str) -> float:
 
 
 def speech_metric(
-    utterances: Sequence[str], *, sharpness: float = 4.0, floor: float = 0.0
+    utterances: Sequence[str], *, sharpness: float = 4.0, floor: float = 0.0, cutoff: float = 0.0
 ) -> np.ndarray:
     """Phonetic similarity ``m(i, j) = exp(-sharpness * d(i, j)) + floor`` of utterances.
+
+    Similarities below ``cutoff`` become 0 (utterances that far apart are never confused),
+    which keeps observation models of large vocabularies sparse.
 
     Parameters
     ----------
@@ -100,6 +103,8 @@ def speech_metric(
         How fast similarity falls with distance (> 0).
     floor : float
         Background confusion added to every entry (>= 0).
+    cutoff : float
+        Similarities below it are set to 0 (the diagonal, 1, is always kept).
 
     Returns
     -------
@@ -116,7 +121,9 @@ def speech_metric(
     distance = np.array(
         [[phonetic_distance(utterances[i], utterances[j]) for j in range(n)] for i in range(n)]
     )
-    return np.exp(-sharpness * distance) + floor
+    metric = np.exp(-sharpness * distance)
+    metric[metric < cutoff] = 0.0
+    return metric + floor
 
 
 def confusion_metric(
@@ -298,7 +305,7 @@ def metric_from_spec(spec: Mapping[str, Any], values: Sequence[str], base_dir: P
     ----------
     spec : mapping
         One key of :data:`METRIC_KINDS`: ``speech: {utterances, confusion, sharpness,
-        floor}`` (``confusion`` a YAML file relative to ``base_dir``, or ``""`` for the
+        floor, cutoff}`` (``confusion`` a YAML file relative to ``base_dir``, or ``""`` for the
         phonetic metric), ``activity: {features, margins, defaultMargin, alpha, floor}``,
         ``accuracy: p``, ``constant: VALUE`` or ``matrix: [[...]]``.
     values : sequence of str
@@ -347,7 +354,12 @@ def _speech_from_spec(body: Mapping[str, Any], values: Sequence[str], base_dir: 
     floor = float(body.get("floor", 0.0))
     table_path = str(body.get("confusion") or "")
     if not table_path:
-        return speech_metric(texts, sharpness=float(body.get("sharpness", 4.0)), floor=floor)
+        return speech_metric(
+            texts,
+            sharpness=float(body.get("sharpness", 4.0)),
+            floor=floor,
+            cutoff=float(body.get("cutoff", 0.0)),
+        )
     table = load_confusion_table(base_dir / table_path)
     aliases = {text: value for value, text in zip(values, texts, strict=True)}
     return confusion_metric(values, table, aliases=aliases, floor=floor)

@@ -237,13 +237,14 @@ SpeechRecognition:
     confusionTable: {type: name, default: "", doc: YAML confusion table (path relative to building_blocks/)}
     sharpness: {type: number, default: 4.0, doc: "phonetic metric m = exp(-sharpness * distance)"}
     floor: {type: number, default: 0.0, doc: background confusion added to every metric entry}
+    cutoff: {type: number, default: 0.0, doc: phonetic similarities below it are 0 (never confused)}
   ops:
     - function: similarity
       table: O
       actions: $actions
       params:
         metrics:
-          $variable: {speech: {utterances: $utterances, confusion: $confusionTable, sharpness: $sharpness, floor: $floor}}
+          $variable: {speech: {utterances: $utterances, confusion: $confusionTable, sharpness: $sharpness, floor: $floor, cutoff: $cutoff}}
 
 ActivityRecognition:
   parent: Perception
