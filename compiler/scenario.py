@@ -261,7 +261,9 @@ def compile_scenario(scenario: Scenario, *, check: bool = True) -> Model:
     ----------
     scenario : Scenario
     check : bool
-        Refuse rows of T or O that do not sum to 1 (see :func:`compiler.scenario_check.check_rows`).
+        Refuse rows of T or O that are not distributions and ``observed`` variables that O
+        does not reveal (:func:`~compiler.scenario_check.check_rows`,
+        :func:`~compiler.scenario_check.check_observed`).
 
     Returns
     -------
