@@ -210,7 +210,14 @@ class OpCall:
 
 
 def op_label(op: Op, index: int) -> str:
-    """Short human name of an op: ``op #3 (set T)``."""
+    """Short human name of an op, as error messages and traces print it.
+
+    Examples
+    --------
+    >>> from compiler.lower import Op
+    >>> op_label(Op("set", "T"), 3)
+    'op #3 (set T)'
+    """
     return f"op #{index} ({op.function} {op.table})"
 
 

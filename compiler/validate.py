@@ -421,7 +421,15 @@ def format_diagnostics(
 
 
 def errors(diagnostics: Sequence[Diagnostic]) -> list[Diagnostic]:
-    """The diagnostics of severity ``error``."""
+    """The diagnostics of severity ``error``.
+
+    Examples
+    --------
+    >>> found = [Diagnostic("warning", "discount", "discount is 1"),
+    ...          Diagnostic("error", "belief", "the initial belief sums to 0.9, not 1")]
+    >>> [d.code for d in errors(found)]
+    ['belief']
+    """
     return [d for d in diagnostics if d.severity == "error"]
 
 

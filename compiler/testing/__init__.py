@@ -192,7 +192,17 @@ def assert_entry(
 
 
 def describe_entry(model: Model, table: str, names: tuple) -> str:  # noqa: ANN001
-    """``T[greet] from 'R1|Facing' to 'R1|Greeted'`` for an entry named as in assert_entry."""
+    """How failure messages name an entry given as in :func:`assert_entry` (without value).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
+    >>> describe_entry(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[4.0]], [1.0], 0.9), "T",
+    ...                ("a", "s", "s"))
+    "T[a] from 's' to 's'"
+    """
     table, action, row, col = _resolve(model, table, names)
     act = model.actions.name(action)
     if col is None:
