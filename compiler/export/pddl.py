@@ -239,11 +239,14 @@ def _costs(model: Model) -> np.ndarray:
     return model.R.max() - model.R
 
 
-def _ranked(successors: np.ndarray, probs: np.ndarray, s: int) -> tuple[list[int], list[float]]:
-    """Successors of one (a, s) row other than ``s``, most likely first (ties: lower index)."""
-    order = np.lexsort((successors, -probs))
-    kept = [(int(successors[k]), float(probs[k])) for k in order.tolist() if successors[k] != s]
-    return [t for t, _ in kept], [p for _, p in kept]
+def _ranked(
+    successors: np.ndarray, probs: np.ndarray, s: int
+) -> tuple[int, list[int], list[float]]:
+    """One (a, s) row: its most likely successor (ties: lower index), and the successors
+    other than ``s``, most likely first, with their probabilities."""
+    order = np.lexsort((successors, -probs)).tolist()
+    kept = [(int(successors[k]), float(probs[k])) for k in order if successors[k] != s]
+    return int(successors[order[0]]), [t for t, _ in kept], [p for _, p in kept]
 
 
 def _subunit(probs: list[float]) -> list[float]:
@@ -387,7 +390,7 @@ def build(
         t = model.T[a]
         ptr = t.indptr.tolist()
         for s in range(model.num_states):
-            successors, probs = _ranked(
+            best, successors, probs = _ranked(
                 t.indices[ptr[s] : ptr[s + 1]], t.data[ptr[s] : ptr[s + 1]], s
             )
             if not successors:
@@ -395,9 +398,10 @@ def build(
             here = states.objects(s)
             cost = positional(costs[s, a])
             cost_facts.append(f"(= ({words.cost[a]} {here}) {cost})")
-            kept = successors[:1] if determinisation == "most-likely" else successors
-            if determinisation == "most-likely":  # the most likely may be the self-loop
-                kept = [] if _most_likely_is_self(t, ptr, s) else kept
+            if determinisation == "all-outcomes":
+                kept = successors
+            else:  # the most likely successor, unless that is staying put
+                kept = [best] if best != s else []
             transition_facts += [f"({words.successor[a]} {here} {states.objects(u)})" for u in kept]
             branches = " ".join(
                 f"{positional(p)} (and {' '.join(states.change(s, u))})"
@@ -437,11 +441,6 @@ def build(
         atoms=words.atoms,
         goal_states=np.flatnonzero(mask),
     )
-
-
-def _most_likely_is_self(t, ptr: list[int], s: int) -> bool:
-    cols, probs = t.indices[ptr[s] : ptr[s + 1]], t.data[ptr[s] : ptr[s + 1]]
-    return int(cols[np.lexsort((cols, -probs))[0]]) == s
 
 
 def companion_paths(domain_path: str | os.PathLike[str]) -> dict[str, Path]:
