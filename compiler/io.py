@@ -38,6 +38,7 @@ WRITERS: dict[str, tuple[str, str]] = {
     "rddl": ("compiler.export.rddl:write", "_domain.rddl"),
     "pddl": ("compiler.export.pddl:write", "_domain.pddl"),
     "drn": ("compiler.export.drn:write", ".drn"),
+    "prism": ("compiler.export.prism:write", ".prism"),
 }
 
 
