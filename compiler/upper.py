@@ -340,15 +340,20 @@ def _expansions(
     return out
 
 
+def block_error(rule: Rule, block: Any, message: str, hint: str | None = None) -> ScenarioError:
+    """A ScenarioError at ``rule`` naming the rule and its block: ``rule [...]: block 'X' ...``."""
+    return ScenarioError(
+        f"rule {rule.text}: block '{block.name}' (class {block.cls}): {message}",
+        rule.location,
+        hint or None,
+    )
+
+
 def _evaluate(env: Environment, template: Any, rule: Rule, block: Any) -> Any:
     try:
         return env.evaluate(template)
     except TemplateError as exc:
-        raise ScenarioError(
-            f"rule {rule.text}: block '{block.name}' (class {block.cls}): {exc.message}",
-            rule.location,
-            exc.hint or None,
-        ) from None
+        raise block_error(rule, block, exc.message, exc.hint) from None
 
 
 def _origin(
@@ -411,10 +416,8 @@ def _scenario_actions(
     have = set(actions.variables[0].values) if actions.is_flat else set(actions.names())
     for name in pattern:
         if str(name) not in have and str(name) not in kb_actions:
-            raise ScenarioError(
-                f"rule {rule.text}: block '{block.name}' names an unknown action '{name}'",
-                rule.location,
-                did_you_mean(str(name), sorted(have)),
+            raise block_error(
+                rule, block, f"unknown action '{name}'", did_you_mean(str(name), sorted(have))
             )
     return [str(n) for n in pattern if str(n) in have]
 
@@ -495,17 +498,10 @@ def _perception(
             variable = spaces.states.variable(name)
             metric = metric_from_spec(spec, variable.values, data_dir)
         except PatternError as exc:
-            raise ScenarioError(
-                f"rule {rule.text}: perception block '{block.name}': {exc.message}",
-                rule.location,
-                exc.hint or None,
-            ) from None
+            raise block_error(rule, block, exc.message, exc.hint) from None
         except (MetricError, OSError, ScenarioError) as exc:
-            raise ScenarioError(
-                f"rule {rule.text}: perception block '{block.name}': {exc}",
-                rule.location,
-                f"check the parameters of {' -> '.join(block.chain)}",
-            ) from None
+            hint = f"check the parameters of {' -> '.join(block.chain)}"
+            raise block_error(rule, block, str(exc), hint) from None
         metrics[name] = metric.tolist()
     location = None
     if "location" in arguments:
@@ -514,11 +510,7 @@ def _perception(
     try:
         action_ids = spaces.actions.select(_action_pattern(fields["actions"], spaces.actions))
     except PatternError as exc:
-        raise ScenarioError(
-            f"rule {rule.text}: perception block '{block.name}': actions: {exc.message}",
-            rule.location,
-            exc.hint or None,
-        ) from None
+        raise block_error(rule, block, f"actions: {exc.message}", exc.hint) from None
     return _Perception(rule, action_ids, location, metrics, origin)
 
 
