@@ -12,6 +12,7 @@ import argparse
 import json
 import time
 import warnings
+from collections.abc import Callable
 from pathlib import Path
 
 from ..errors import Location, ModelFileError, PomdpcWarning, ScenarioError
@@ -27,22 +28,29 @@ FOREIGN_SUFFIXES = (".pomdp", ".pomdpx")
 EXIT_MODEL_ERRORS = 1
 
 
+def _command(
+    subparsers: argparse._SubParsersAction,
+    name: str,
+    handler: Callable[[argparse.Namespace], int],
+    summary: str,
+    details: str,
+) -> argparse.ArgumentParser:
+    parser = subparsers.add_parser(
+        name, help=summary, description=f"{summary[0].upper()}{summary[1:]}. {details}"
+    )
+    parser.set_defaults(handler=handler)
+    return parser
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the model commands to the ``pomdpc`` parser."""
-    _register_compile(subparsers)
-    _register_info(subparsers)
-    _register_validate(subparsers)
-    _register_convert(subparsers)
-    _register_explain(subparsers)
-
-
-# -- compile -------------------------------------------------------------------------------
-def _register_compile(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
+    p = _command(
+        subparsers,
         "compile",
-        help="compile a scenario YAML file to model files",
-        description="Compile SCENARIO.yaml and write OUTDIR/NAME.<suffix> for every format "
-        "(NAME is the scenario's 'name:'). Prints one summary line.",
+        run_compile,
+        "compile a scenario YAML file to model files",
+        "Writes OUTDIR/NAME.<suffix> for every format (NAME is the scenario's 'name:') and "
+        "prints one summary line.",
     )
     p.add_argument("scenario", metavar="SCENARIO.yaml", help="the scenario file")
     p.add_argument(
@@ -59,7 +67,50 @@ def _register_compile(subparsers: argparse._SubParsersAction) -> None:
         help=f"comma-separated output formats (default: {DEFAULT_FORMATS}); any of "
         "npz, pomdp, pomdpx, rddl, pddl, drn",
     )
-    p.set_defaults(handler=run_compile)
+    p = _command(
+        subparsers,
+        "info",
+        run_info,
+        "print the sizes and settings of a model",
+        "MODEL is a scenario (.yaml) or any model file pomdpc reads (.npz, .pomdp, .pomdpx).",
+    )
+    p.add_argument("model", metavar="MODEL", help="scenario or model file")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p = _command(
+        subparsers,
+        "validate",
+        run_validate,
+        "check a model: stochastic rows, ranges, reachability",
+        "Prints every error and warning, reader warnings included. Exit code 0: no errors; "
+        "1: the model has errors; 2: the file could not be read.",
+    )
+    p.add_argument("model", metavar="MODEL", help="scenario or model file")
+    p = _command(
+        subparsers,
+        "convert",
+        run_convert,
+        "convert a model between formats",
+        "Reads IN and writes OUT, each format chosen by its extension "
+        "(.yaml, .npz, .pomdp, .pomdpx in; .npz, .pomdp, .pomdpx, .drn, ... out).",
+    )
+    p.add_argument("source", metavar="IN", help="the model to read")
+    p.add_argument("target", metavar="OUT", help="the file to write")
+    p = _command(
+        subparsers,
+        "explain",
+        run_explain,
+        "show which scenario ops wrote an entry of T, O or R",
+        "Prints the final value(s) and every op that contributed, with its scenario "
+        "FILE:LINE:COL (and, for ops from rules, the rule, instance and ancestor that "
+        "supplied it). Forms: T ACTION FROM_STATE [TO_STATE] | O ACTION END_STATE "
+        "[OBSERVATION] | R STATE ACTION. Without the last name, the whole row is shown.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO.yaml", help="the scenario file")
+    p.add_argument("table", choices=("T", "O", "R"), help="which table")
+    p.add_argument("names", nargs="+", metavar="NAME", help="action and state names")
+
+
+# -- compile -------------------------------------------------------------------------------
 
 
 def _compile_scenario(path: str) -> Model:
@@ -98,16 +149,6 @@ def run_compile(args: argparse.Namespace) -> int:
 
 
 # -- info ----------------------------------------------------------------------------------
-def _register_info(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "info",
-        help="print the sizes and settings of a model",
-        description="Print a model's spaces, sizes, discount and non-zeros. MODEL is a "
-        "scenario (.yaml) or any model file pomdpc reads (.npz, .pomdp, .pomdpx).",
-    )
-    p.add_argument("model", metavar="MODEL", help="scenario or model file")
-    p.add_argument("--json", action="store_true", help="print one JSON object")
-    p.set_defaults(handler=run_info)
 
 
 def run_info(args: argparse.Namespace) -> int:
@@ -136,16 +177,6 @@ def run_info(args: argparse.Namespace) -> int:
 
 
 # -- validate ------------------------------------------------------------------------------
-def _register_validate(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "validate",
-        help="check a model: stochastic rows, ranges, reachability",
-        description="Check MODEL (a scenario or model file) and print every error and "
-        "warning, reader warnings included. Exit code 0: no errors; 1: the model has errors; "
-        "2: the file could not be read.",
-    )
-    p.add_argument("model", metavar="MODEL", help="scenario or model file")
-    p.set_defaults(handler=run_validate)
 
 
 def run_validate(args: argparse.Namespace) -> int:
@@ -170,16 +201,6 @@ def run_validate(args: argparse.Namespace) -> int:
 
 
 # -- convert -------------------------------------------------------------------------------
-def _register_convert(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "convert",
-        help="convert a model between formats (by file extension)",
-        description="Read IN and write OUT, each format chosen by its extension "
-        "(.yaml, .npz, .pomdp, .pomdpx in; .npz, .pomdp, .pomdpx, .drn, ... out).",
-    )
-    p.add_argument("source", metavar="IN", help="the model to read")
-    p.add_argument("target", metavar="OUT", help="the file to write")
-    p.set_defaults(handler=run_convert)
 
 
 def run_convert(args: argparse.Namespace) -> int:
@@ -194,20 +215,6 @@ def run_convert(args: argparse.Namespace) -> int:
 
 
 # -- explain -------------------------------------------------------------------------------
-def _register_explain(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser(
-        "explain",
-        help="show which scenario ops wrote an entry of T, O or R",
-        description="Print the final value(s) of a model entry and every op that "
-        "contributed, with its scenario FILE:LINE (and, for ops from rules, the rule, "
-        "instance and ancestor that supplied it). Forms: "
-        "T ACTION FROM_STATE [TO_STATE] | O ACTION END_STATE [OBSERVATION] | R STATE ACTION. "
-        "Without the last name, the whole row is shown.",
-    )
-    p.add_argument("scenario", metavar="SCENARIO.yaml", help="the scenario file")
-    p.add_argument("table", choices=("T", "O", "R"), help="which table")
-    p.add_argument("names", nargs="+", metavar="NAME", help="action and state names")
-    p.set_defaults(handler=run_explain)
 
 
 def run_explain(args: argparse.Namespace) -> int:
