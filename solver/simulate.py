@@ -1,0 +1,329 @@
+"""Seeded Monte Carlo evaluation of a policy on a model, many episodes at a time.
+
+Each step of every episode samples the next state from ``T[a]`` and an observation from
+``O[a]``, collects the discounted reward ``R(s, a)``, and lets the controller update: for a
+belief policy, a Bayes filter over the whole batch of beliefs at once (one sparse product per
+action taken). The result is the mean discounted return with the half-width of its 95%
+confidence interval (Student's t).
+
+What decides the actions is a :class:`Controller`: it is reset for a batch of episodes,
+chooses one action per episode, and hears the actions and observations that followed.
+:class:`BeliefController` wraps any :class:`~solver.policy.Policy` (vectorised for
+:class:`~solver.policy.AlphaVectorPolicy`); a finite-state controller only has to keep its
+node per episode instead of a belief.
+
+Examples
+--------
+>>> from solver.testing_models import tiger
+>>> from solver.policy import AlphaVectorPolicy
+>>> import numpy as np
+>>> always_listen = AlphaVectorPolicy(np.zeros((1, 2)), [0])
+>>> result = simulate(tiger(), always_listen, episodes=100, horizon=50, seed=1)
+>>> round(result.mean, 4), round(result.ci95, 4)  # -(1 - 0.95^50) / (1 - 0.95)
+(-18.4611, 0.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+import scipy.sparse as sp
+
+from compiler.model import Model
+
+from .policy import AlphaVectorPolicy, Policy
+
+#: Beliefs held at once are capped at about this many numbers (episodes x states).
+BATCH_ENTRIES = 4_000_000
+
+
+@runtime_checkable
+class Controller(Protocol):
+    """What the simulator drives: one decision per episode of a batch, per step."""
+
+    def reset(self, episodes: int) -> None:
+        """Start ``episodes`` new episodes from the model's initial belief."""
+        ...
+
+    def act(self) -> np.ndarray:
+        """The action index of every episode, shape ``(episodes,)``."""
+        ...
+
+    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
+        """Advance every episode's internal state after ``actions`` produced ``observations``."""
+        ...
+
+
+class BatchFilter:
+    """Bayes filter over a batch of sparse beliefs: one sparse product per action taken.
+
+    ``b'(s') ∝ O[a][s', o] * sum_s T[a][s, s'] b(s)`` for every row; beliefs stay CSR, so
+    a belief concentrated on a few states costs only those states.
+
+    Parameters
+    ----------
+    model : Model
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from solver.testing_models import tiger
+    >>> beliefs = BatchFilter(tiger()).update(np.full((2, 2), 0.5), [0, 0], [0, 1])
+    >>> beliefs.toarray()
+    array([[0.85, 0.15],
+           [0.15, 0.85]])
+    """
+
+    def __init__(self, model: Model):
+        self.model = model
+        # row o of O[a].T is the likelihood of observation o over end states
+        self.likelihoods = [o.T.tocsr() for o in model.O]
+
+    def update(self, beliefs: Any, actions: Any, observations: Any) -> sp.csr_matrix:
+        """Posterior beliefs, shape ``(E, |S|)``.
+
+        A row whose observation had probability 0 keeps its prediction (renormalised).
+        """
+        beliefs = sp.csr_matrix(beliefs)
+        actions = np.asarray(actions, dtype=np.int64)
+        observations = np.asarray(observations, dtype=np.int64)
+        blocks, order = [], []
+        for action in np.unique(actions):
+            rows = np.flatnonzero(actions == action)
+            predicted = beliefs[rows] @ self.model.T[action]
+            joint = predicted.multiply(self.likelihoods[action][observations[rows]]).tocsr()
+            totals = np.asarray(joint.sum(axis=1)).ravel()
+            impossible = totals <= 0.0
+            if impossible.any():  # keep the prediction rather than divide by zero
+                joint = sp.vstack(
+                    [predicted[i] if impossible[i] else joint[i] for i in range(rows.size)]
+                ).tocsr()
+                totals = np.asarray(joint.sum(axis=1)).ravel()
+            blocks.append(sp.diags(1.0 / totals) @ joint)
+            order.append(rows)
+        stacked = sp.vstack(blocks).tocsr()
+        inverse = np.empty(actions.size, dtype=np.int64)
+        inverse[np.concatenate(order)] = np.arange(actions.size)
+        return stacked[inverse]
+
+
+class BeliefController:
+    """Drive a belief-based :class:`~solver.policy.Policy` with a Bayes filter per episode.
+
+    Parameters
+    ----------
+    model : Model
+    policy : Policy
+        Asked ``policy.action(belief)``; an :class:`AlphaVectorPolicy` is evaluated for the
+        whole batch with one matrix product.
+    """
+
+    def __init__(self, model: Model, policy: Policy):
+        self.model = model
+        self.policy = policy
+        self.filter = BatchFilter(model)
+        self.beliefs = sp.csr_matrix((0, model.num_states))
+
+    def reset(self, episodes: int) -> None:
+        """Every episode starts at ``b0``."""
+        b0 = sp.csr_matrix(self.model.b0[None, :])
+        self.beliefs = b0[np.zeros(episodes, dtype=np.int64)]
+
+    def act(self) -> np.ndarray:
+        """Best action of every belief."""
+        if isinstance(self.policy, AlphaVectorPolicy):
+            scores = np.asarray(self.beliefs @ self.policy.vectors.T)
+            return self.policy.actions[np.argmax(scores, axis=1)]
+        dense = self.beliefs.toarray()
+        return np.array([self.policy.action(b) for b in dense], dtype=np.int64)
+
+    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
+        """Filter every belief."""
+        self.beliefs = self.filter.update(self.beliefs, actions, observations)
+
+
+def sample_rows(matrix: sp.csr_matrix, rows: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Sample one column per requested row of a row-stochastic CSR matrix.
+
+    Parameters
+    ----------
+    matrix : scipy.sparse.csr_matrix
+        Each used row is a probability distribution over columns.
+    rows : numpy.ndarray of int
+    rng : numpy.random.Generator
+
+    Returns
+    -------
+    numpy.ndarray of int, shape like ``rows``
+
+    Examples
+    --------
+    >>> import numpy as np, scipy.sparse as sp
+    >>> m = sp.csr_matrix(np.array([[0.0, 1.0, 0.0], [0.5, 0.0, 0.5]]))
+    >>> draws = sample_rows(m, np.array([0, 1] * 500), np.random.default_rng(0))
+    >>> draws[::2].tolist() == [1] * 500, sorted(set(draws[1::2].tolist()))
+    (True, [0, 2])
+    """
+    sub = matrix[rows]
+    if np.any(np.diff(sub.indptr) == 0):
+        empty = rows[np.flatnonzero(np.diff(sub.indptr) == 0)[0]]
+        raise ValueError(f"row {empty} has no probability mass")
+    cumulative = np.cumsum(sub.data)
+    starts, ends = sub.indptr[:-1], sub.indptr[1:]
+    before = np.where(starts > 0, cumulative[np.maximum(starts - 1, 0)], 0.0)
+    totals = cumulative[ends - 1] - before
+    targets = before + rng.random(rows.shape[0]) * totals
+    positions = np.searchsorted(cumulative, targets, side="right")
+    positions = np.clip(positions, starts, ends - 1)  # rounding at a row's end
+    return sub.indices[positions]
+
+
+@dataclass
+class SimulationResult:
+    """Discounted returns of simulated episodes and their summary.
+
+    Attributes
+    ----------
+    mean : float
+        Mean discounted return.
+    ci95 : float
+        Half-width of the 95% confidence interval of ``mean`` (Student's t).
+    returns : numpy.ndarray, shape (episodes,)
+        Each episode's discounted return.
+    episodes, horizon, seed
+        What was run.
+    truncation : float
+        Bound on the discounted reward beyond ``horizon``:
+        ``discount^horizon * max|R| / (1 - discount)``.
+    """
+
+    mean: float
+    ci95: float
+    returns: np.ndarray
+    episodes: int
+    horizon: int
+    seed: int | None
+    truncation: float
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def as_dict(self) -> dict[str, Any]:
+        """JSON-ready summary (without the per-episode returns)."""
+        return {
+            "mean": self.mean,
+            "ci95": self.ci95,
+            "std": float(np.std(self.returns, ddof=1)) if self.episodes > 1 else 0.0,
+            "episodes": self.episodes,
+            "horizon": self.horizon,
+            "seed": self.seed,
+            "truncation": self.truncation,
+        }
+
+
+def default_horizon(model: Model, tail: float = 1e-3) -> int:
+    """Steps after which the discounted tail ``discount^H max|R| / (1 - discount)`` < ``tail``.
+
+    Examples
+    --------
+    >>> from solver.testing_models import tiger
+    >>> default_horizon(tiger())
+    283
+    """
+    if not model.discount < 1.0:
+        raise ValueError("an undiscounted model needs an explicit horizon")
+    scale = float(np.abs(model.R).max()) / (1.0 - model.discount)
+    if scale <= tail:
+        return 1
+    return int(math.ceil(math.log(tail / scale) / math.log(model.discount)))
+
+
+def _confidence_half_width(returns: np.ndarray) -> float:
+    if returns.size < 2:
+        return float("inf")
+    from scipy.special import stdtrit  # Student's t quantile, without importing scipy.stats
+
+    quantile = float(stdtrit(returns.size - 1, 0.975))
+    return quantile * float(returns.std(ddof=1)) / math.sqrt(returns.size)
+
+
+def simulate(
+    model: Model,
+    policy: Policy | Controller,
+    *,
+    episodes: int = 1000,
+    horizon: int | None = None,
+    seed: int | None = 0,
+) -> SimulationResult:
+    """Estimate a policy's expected discounted return from ``b0`` by simulation.
+
+    Parameters
+    ----------
+    model : Model
+    policy : Policy or Controller
+        A belief policy (driven through :class:`BeliefController`) or a controller.
+    episodes : int
+        Number of episodes (>= 1).
+    horizon : int, optional
+        Steps per episode; by default long enough that the ignored tail is below 1e-3
+        (:func:`default_horizon`).
+    seed : int, optional
+        Seed of the random generator (``None``: fresh entropy).
+
+    Returns
+    -------
+    SimulationResult
+
+    Examples
+    --------
+    >>> from solver.testing_models import tiger
+    >>> from solver.policy import AlphaVectorPolicy
+    >>> import numpy as np
+    >>> open_left = AlphaVectorPolicy(np.zeros((1, 2)), [1])
+    >>> r = simulate(tiger(), open_left, episodes=2000, horizon=100, seed=3)
+    >>> bool(abs(r.mean - (-45 / 0.05) * (1 - 0.95 ** 100)) < r.ci95)
+    True
+    """
+    if episodes < 1:
+        raise ValueError("episodes must be at least 1")
+    steps = default_horizon(model) if horizon is None else int(horizon)
+    if steps < 0:
+        raise ValueError("horizon must be non-negative")
+    controller = policy if isinstance(policy, Controller) else BeliefController(model, policy)
+    rng = np.random.default_rng(seed)
+    batch = max(1, BATCH_ENTRIES // model.num_states)
+    b0 = sp.csr_matrix(model.b0[None, :])
+    returns = np.zeros(episodes)
+    for start in range(0, episodes, batch):
+        count = min(batch, episodes - start)
+        states = sample_rows(b0, np.zeros(count, dtype=np.int64), rng)
+        controller.reset(count)
+        weight = 1.0
+        total = np.zeros(count)
+        for _ in range(steps):
+            actions = np.asarray(controller.act(), dtype=np.int64)
+            total += weight * model.R[states, actions]
+            next_states = np.empty_like(states)
+            observations = np.empty_like(states)
+            for action in np.unique(actions):
+                rows = np.flatnonzero(actions == action)
+                next_states[rows] = sample_rows(model.T[action], states[rows], rng)
+                observations[rows] = sample_rows(model.O[action], next_states[rows], rng)
+            controller.observe(actions, observations)
+            states = next_states
+            weight *= model.discount
+        returns[start : start + count] = total
+    scale = float(np.abs(model.R).max())
+    truncation = (
+        model.discount**steps * scale / (1.0 - model.discount) if model.discount < 1 else np.inf
+    )
+    return SimulationResult(
+        mean=float(returns.mean()),
+        ci95=_confidence_half_width(returns),
+        returns=returns,
+        episodes=episodes,
+        horizon=steps,
+        seed=seed,
+        truncation=float(truncation),
+    )
