@@ -1,5 +1,6 @@
 """Scenario loading and compiling: the schema's sections, the bundled scenarios, the tiger."""
 
+import re
 import sys
 import types
 
@@ -275,3 +276,22 @@ def test_yaml_patterns_select_what_brute_force_selects(case):
     node = parse_yaml(yaml.safe_dump(pattern))
     parsed = parse_pattern(node, space, "rows")
     assert space.select(parsed).tolist() == brute_force(space, pattern)
+
+
+# -- the documentation's examples stay true ----------------------------------------------------
+def doc_yaml_blocks():
+    text = (PROJECT / "docs" / "scenario-format.md").read_text(encoding="utf-8")
+    return re.findall(r"```yaml\n(.*?)```", text, flags=re.DOTALL)
+
+
+def test_every_yaml_example_in_the_docs_parses():
+    blocks = doc_yaml_blocks()
+    assert len(blocks) >= 7
+    for block in blocks:
+        parse_yaml(block, "docs/scenario-format.md")
+
+
+def test_the_docs_tiger_compiles_to_the_bundled_tiger():
+    documented = compile_text(doc_yaml_blocks()[0], "docs/scenario-format.md")
+    bundled = compile_file(TIGER)
+    assert documented.allclose(bundled)
