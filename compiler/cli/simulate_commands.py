@@ -1,0 +1,99 @@
+"""``pomdpc simulate``: Monte Carlo evaluation of a saved policy on a model.
+
+Examples
+--------
+>>> import argparse
+>>> parser = argparse.ArgumentParser(prog="pomdpc")
+>>> register(parser.add_subparsers())
+>>> args = parser.parse_args(["simulate", "tiger.pomdp", "tiger.policy", "--episodes", "50"])
+>>> args.episodes, args.horizon, args.seed, args.json
+(50, None, 0, False)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+from ..errors import PomdpcError
+
+
+class SimulationError(PomdpcError, ValueError):
+    """Simulation options that cannot work for the model at hand."""
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``simulate`` subcommand."""
+    parser = subparsers.add_parser(
+        "simulate",
+        help="estimate a policy's discounted return by Monte Carlo simulation",
+        description="Run POLICY (.npz ours, .policy SARSOP XML) on MODEL (.pomdp, .pomdpx, "
+        ".npz or a scenario .yaml) from its initial belief, and print the mean discounted "
+        "return with the half-width of its 95%% confidence interval.",
+    )
+    parser.add_argument("model", metavar="MODEL", help="model file")
+    parser.add_argument("policy", metavar="POLICY", help="policy file (.npz or .policy)")
+    parser.add_argument(
+        "--episodes", type=_positive_int, default=1000, metavar="N", help="episodes (1000)"
+    )
+    parser.add_argument(
+        "--horizon",
+        type=_positive_int,
+        default=None,
+        metavar="H",
+        help="steps per episode (default: until the discounted tail is below 1e-3)",
+    )
+    parser.add_argument("--seed", type=int, default=0, metavar="K", help="random seed (0)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.set_defaults(handler=run_simulate)
+
+
+def _finite(value: float) -> float | None:
+    return float(value) if math.isfinite(value) else None
+
+
+def run_simulate(args: argparse.Namespace) -> int:
+    """Handler of ``pomdpc simulate``."""
+    from solver.policy_io import load_policy
+    from solver.simulate import simulate
+
+    from ..io import load_model
+
+    model = load_model(Path(args.model))
+    policy = load_policy(Path(args.policy), model)
+    if args.horizon is None and not model.discount < 1.0:
+        raise SimulationError(
+            f"the model's discount is {model.discount:g}, so episodes never fade out",
+            None,
+            "give --horizon H",
+        )
+    result = simulate(model, policy, episodes=args.episodes, horizon=args.horizon, seed=args.seed)
+    if args.json:
+        report = result.as_dict()
+        report.update(
+            ci95=_finite(result.ci95),
+            truncation=_finite(result.truncation),
+            model=str(args.model),
+            policy=str(args.policy),
+            policy_value=_finite(policy.value(model.b0)),
+        )
+        print(json.dumps(report))
+    else:
+        print(
+            f"{model.name}: mean discounted return {result.mean:.6g} ± {result.ci95:.3g} "
+            f"(95% CI) over {result.episodes} episodes of {result.horizon} steps, "
+            f"seed {result.seed}; the policy's own value at b0 is {policy.value(model.b0):.6g}"
+        )
+    return 0
