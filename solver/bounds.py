@@ -56,21 +56,21 @@ def blind_lower_bound(
     >>> round(float(blind_lower_bound(SolverModel(tiger()))[0, 0]), 3)  # listen forever
     -20.0
     """
-    n_s, n_a, gamma = sm.num_states, sm.num_actions, sm.discount
-    stacked = _stacked_transitions(sm)
+    n_s, gamma = sm.num_states, sm.discount
+    # block-diagonal T: row a*|S|+s holds T_a(s, .) shifted to columns a*|S|..., so one
+    # product applies every T_a to its own alpha_a
+    block = sp.block_diag(sm.T, format="csr")
     start = np.minimum(sm.R.min(axis=0), 0.0) / (1.0 - gamma)
-    alpha = np.repeat(start[:, None], n_s, axis=1)  # (A, S)
+    alpha = np.repeat(start, n_s)  # alpha_a stacked, (A |S|,)
     rewards = sm.R.T.reshape(-1)
     for _ in range(max_iterations):
-        # row a*|S|+s of `stacked` is T_a(s, .); dotted with alpha_a gives (T_a alpha_a)(s)
-        nxt = stacked.multiply(np.repeat(alpha, n_s, axis=0)).sum(axis=1)
-        new = rewards + gamma * np.asarray(nxt).ravel()
-        new = np.maximum(new, alpha.reshape(-1))  # guards float round-off; the iteration rises
-        change = float(np.max(np.abs(new - alpha.reshape(-1))))
-        alpha = new.reshape(n_a, n_s)
+        new = rewards + gamma * (block @ alpha)
+        new = np.maximum(new, alpha)  # guards float round-off; the iteration only rises
+        change = float(np.max(np.abs(new - alpha)))
+        alpha = new
         if change < tolerance:
             break
-    return alpha
+    return alpha.reshape(sm.num_actions, n_s)
 
 
 def mdp_upper_bound(
