@@ -55,6 +55,8 @@ class BeliefTree:
         self.upper_action = GrowingArray(np.int64)
         self.visits = GrowingArray(np.int64)
         self.pair = GrowingArray(np.int64)  # id of the node's newest belief-value pair
+        self.reward_start = GrowingArray(np.int64)  # R(b, .) of expanded nodes, |A| each
+        self.rewards = GrowingArray(np.float64)
         # per edge
         self.edge_action = GrowingArray(np.int64)
         self.edge_probability = GrowingArray(np.float64)
@@ -105,6 +107,7 @@ class BeliefTree:
             (self.upper_action, -1),
             (self.visits, 0),
             (self.pair, -1),
+            (self.reward_start, -1),
         ):
             column.append(initial)
         return node
@@ -143,6 +146,8 @@ class BeliefTree:
         self.edge_upper.extend(np.full(m, np.inf))
         self.edge_upper_stamp.extend(np.full(m, -1, dtype=np.int64))
         self.edge_child.extend(np.full(m, -1))
+        self.reward_start.view()[node] = len(self.rewards)
+        self.rewards.extend(succ.rewards)
         self._remember(node, succ)
         return succ
 
@@ -157,6 +162,11 @@ class BeliefTree:
         if succ is None:
             succ = self.sm.successors(*self.belief(node))
         return succ
+
+    def node_rewards(self, node: int) -> np.ndarray:
+        """``R(b, a)`` for every action of an expanded node (a view)."""
+        start = int(self.reward_start.view()[node])
+        return self.rewards.view()[start : start + self.sm.num_actions]
 
     def edges(self, node: int) -> slice:
         """Slice of the node's edges in the edge arrays."""

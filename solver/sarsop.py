@@ -145,7 +145,7 @@ class SARSOP(HSVI):
             child_high = float(tree.edge_upper.view()[edge])
             others_low = float(tree.edge_lower.view()[edges].sum()) - child_low
             others_high = float(tree.edge_upper.view()[edges].sum()) - child_high
-            reward = float(tree.successors(node).rewards[action])
+            reward = float(tree.node_rewards(node)[action])
             child = tree.child(node, edge)
             first, h = self._features(child, child_high / probability)
             guess = self.bins.predict(first, h)
@@ -164,9 +164,19 @@ class SARSOP(HSVI):
         for visited in reversed(path):
             self.backup(visited)
 
+    def valid_edges(self, node: int) -> np.ndarray:
+        """Edges under actions that may be optimal: ``Q_U(b, a) >= L(b)``."""
+        tree, sm = self.tree, self.sm
+        edges = tree.edges(node)
+        actions = tree.edge_action.view()[edges]
+        q_upper = tree.node_rewards(node) + sm.discount * np.bincount(
+            actions, tree.edge_upper.view()[edges], minlength=sm.num_actions
+        )
+        return (q_upper >= tree.lower.view()[node])[actions]
+
     def live_nodes(self) -> np.ndarray:
         """Backed-up nodes reachable through actions with ``Q_U(b, a) >= L(b)``."""
-        tree, sm = self.tree, self.sm
+        tree = self.tree
         seen = np.zeros(len(tree), dtype=bool)
         seen[self.root] = True
         stack = [self.root]
@@ -175,12 +185,7 @@ class SARSOP(HSVI):
             if not tree.is_expanded(node) or tree.visits.view()[node] == 0:
                 continue
             edges = tree.edges(node)
-            actions = tree.edge_action.view()[edges]
-            q_upper = tree.successors(node).rewards + sm.discount * np.bincount(
-                actions, tree.edge_upper.view()[edges], minlength=sm.num_actions
-            )
-            valid = q_upper >= tree.lower.view()[node]
-            children = tree.edge_child.view()[edges][valid[actions]]
+            children = tree.edge_child.view()[edges][self.valid_edges(node)]
             for child in children[children >= 0]:
                 if not seen[child]:
                     seen[child] = True

@@ -236,7 +236,7 @@ class BoundSearch:
         """``(Q_L, Q_U)`` of ``action`` at ``node`` from the cached edges."""
         tree = self.tree
         edges = self.action_edges(node, action)
-        reward = float(tree.successors(node).rewards[action])
+        reward = float(tree.node_rewards(node)[action])
         gamma = self.sm.discount
         q_low = reward + gamma * float(tree.edge_lower.view()[edges].sum())
         q_high = reward + gamma * float(tree.edge_upper.view()[edges].sum())
@@ -270,13 +270,27 @@ class BoundSearch:
         newest = self.tree.pair.view()[owners] == self.upper.ids.view()
         return self.upper.keep(newest | (owners < 0))
 
+    def valid_edges(self, node: int) -> np.ndarray:
+        """Mask over the node's edges whose children count as witnesses: all of them."""
+        return np.ones(int(self.tree.edge_count.view()[node]), dtype=bool)
+
     def prune_alphas(self) -> int:
-        """Keep only alpha vectors that are the best at some live node."""
+        """Keep only alpha vectors that are the best at a live node or at a valid child of one.
+
+        The children count because a backup builds its vector from the children's best
+        vectors (SARSOP's witnesses are its child nodes too); a child's cached best is used
+        only when it is current (its lower bound was computed in this pruning epoch).
+        """
+        tree = self.tree
         live = self.live_nodes()
+        keep = np.zeros(len(self.gamma), dtype=bool)
         for node in live:
             self.refresh_lower(int(node))
-        best = self.tree.best_alpha.view()[live]
-        keep = np.zeros(len(self.gamma), dtype=bool)
+            if tree.is_expanded(int(node)):
+                edges = tree.edges(int(node))
+                current = self.valid_edges(int(node)) & np.isfinite(tree.edge_lower.view()[edges])
+                keep[tree.edge_best.view()[edges][current]] = True
+        best = tree.best_alpha.view()[live]
         keep[best[best >= 0]] = True
         return self.gamma.keep(keep)
 
