@@ -57,7 +57,7 @@ def written_spaces(spaces: dict[str, FactoredSpace], layout: dict[str, str]) -> 
     out = {}
     for key, space in spaces.items():
         if layout.get(key, "factored") == "joint" and not space.is_flat:
-            out[key] = FactoredSpace.flat(POMDPX_NAMES.unique(space.names()), key)
+            out[key] = FactoredSpace.flat(POMDPX_NAMES.unique(space.names()), key[:-1])
         else:
             out[key] = FactoredSpace(
                 [type(v)(v.name, tuple(POMDPX_NAMES.unique(v.values))) for v in space.variables]
