@@ -107,3 +107,56 @@ def load(path: Path) -> Model:
 def exportable(model: Model) -> bool:
     """False for a model the exporters must refuse (an empty T or O row, e.g. mini-hall2)."""
     return all(np.all(np.diff(m.indptr) > 0) for m in model.T + model.O)
+
+
+# -- fixed policies: Storm's induced DTMC and an independent numpy solve ------------------
+
+
+def storm_policy_dtmc(pomdp, choose):
+    """The DRN of the DTMC that picks, in each state, the action ``choose(state, observation)``
+    among the choice labels of a Storm POMDP ``pomdp``."""
+    matrix = pomdp.transition_matrix
+    rewards = pomdp.reward_models["cost"].state_action_rewards
+    lines = [
+        "@type: DTMC",
+        "@parameters",
+        "",
+        "@reward_models",
+        "cost",
+        "@nr_states",
+        str(pomdp.nr_states),
+        "@nr_choices",
+        str(pomdp.nr_states),
+        "@model",
+    ]
+    for state in range(pomdp.nr_states):
+        first = matrix.get_row_group_start(state)
+        labels = [
+            pomdp.choice_labeling.get_labels_of_choice(row).pop()
+            for row in range(first, matrix.get_row_group_end(state))
+        ]
+        row = first + labels.index(choose(state, pomdp.observations[state]))
+        init = " init" if state in pomdp.initial_states else ""
+        lines += [f"state {state} [{float(rewards[row])!r}]{init}", "\taction 0"]
+        lines += [f"\t\t{e.column} : {float(e.value)!r}" for e in matrix.get_row(row)]
+    return "\n".join(lines) + "\n"
+
+
+def numpy_policy_cost(model: Model, policy: np.ndarray) -> float:
+    """Discounted cost of acting ``policy[last observation]`` (``policy[-1]`` before any).
+
+    Independent of the DRN writer: the chain is over (s, last observation) built from T, O.
+    """
+    n_s, n_o = model.num_states, model.num_observations
+    size = n_s * (n_o + 1)  # last observation n_o = none yet
+    chain, cost = np.zeros((size, size)), np.zeros(size)
+    for s in range(n_s):
+        for last in range(n_o + 1):
+            a = policy[last]
+            i = s * (n_o + 1) + last
+            cost[i] = -model.R[s, a]
+            joint = model.T[a][s].toarray().T * model.O[a].toarray()  # (s', o)
+            chain[i, (np.arange(n_s)[:, None] * (n_o + 1) + np.arange(n_o)).ravel()] = joint.ravel()
+    values = np.linalg.solve(np.eye(size) - model.discount * chain, cost)
+    start = np.arange(n_s) * (n_o + 1) + n_o
+    return float(model.discount * model.b0 @ values[start])  # the start step is free

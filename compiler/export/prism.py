@@ -1,0 +1,156 @@
+"""PRISM language export of a POMDP (Storm's ``stormpy.parse_prism_program`` reads it).
+
+The same product as the DRN export (:mod:`compiler.export.drn`), written as a program that
+Storm's own PRISM front end builds: one module with
+
+* ``s : [0..|S|-1]``, the model state (hidden: not in ``observables``);
+* ``o : [0..|O|+1]``, the last observation, the only observable: ``o < |O|`` is model
+  observation ``o``, ``o = |O|`` means "nothing observed yet" and ``o = |O| + 1`` marks the
+  initial state;
+* ``started : bool``: the command ``[start] !started`` draws ``s`` from ``b0`` (the DRN's
+  ``init`` state), then ``[a] started & s=i -> p : (s'=j) & (o'=z) + ...`` for each
+  action and state, with ``p = T[a][i, j] O[a][j, z]``.
+
+Every started state offers every action, so states that share an observation offer the same
+action labels. The reward structure ``"cost"`` holds ``-R(s, a)`` per action and state
+(Storm minimises costs). Model labels become ``label "name" = s=i | ...;``.
+
+Names: PRISM identifiers ``[A-Za-z_][A-Za-z0-9_]*`` (no ``-``), not keywords; action labels
+and labels are mangled by :data:`PRISM_NAMES`, with ``init``, ``deadlock`` (Storm's own
+labels), ``start`` and the variable names reserved. Numbers are written without exponents.
+
+Examples
+--------
+>>> import numpy as np
+>>> from compiler.model import Model
+>>> from compiler.space import FactoredSpace
+>>> S = FactoredSpace.flat(["ok", "leaking"]); A = FactoredSpace.flat(["wait", "repair"], "act")
+>>> Z = FactoredSpace.flat(["dry", "wet"], "sensor")
+>>> m = Model(S, A, Z, [[[0.9, 0.1], [0, 1]], [[1, 0], [1, 0]]], [[[0.8, 0.2], [0.3, 0.7]]] * 2,
+...           [[0, -5], [-10, -5]], b0=[0.8, 0.2], discount=0.95, name="valve")
+>>> text = to_prism(m)
+>>> print(text.splitlines()[12])
+  [repair] started & s=0 -> 0.8 : (s'=0) & (o'=0) + 0.2 : (s'=0) & (o'=1);
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..atomic import atomic_text
+from ..model import Model
+from .lexical import NameRule, positional
+from .preflight import normalised
+
+START_ACTION = "start"
+REWARD_MODEL = "cost"
+
+PRISM_KEYWORDS = frozenset(
+    """A bool clock const ctmc C double dtmc E endinit endinvariant endmodule endobservables
+    endrewards endsystem false formula filter func F global G init invariant I int label
+    max mdp min module X nondeterministic observable observables of Pmax Pmin P pomdp popta
+    probabilistic prob pta rate rewards Rmax Rmin R S stochastic system true U W""".split()
+)
+PRISM_NAMES = NameRule(
+    invalid=r"[^A-Za-z0-9_]+",
+    prefix="l",
+    strip="",
+    reserved=PRISM_KEYWORDS | {START_ACTION, "deadlock", "s", "o", "started"},
+)
+
+
+def _updates(model: Model, action: int) -> sp.csr_matrix:
+    """``(|S|, |S| |O|)``: row ``s`` is ``P(s', o | s, a)`` at column ``s' |O| + o``."""
+    n_o = model.num_observations
+    coo = model.O[action].tocoo()
+    spread = sp.csr_matrix(
+        (coo.data, (coo.row, coo.row.astype(np.int64) * n_o + coo.col)),
+        shape=(model.num_states, model.num_states * n_o),
+    )
+    updates = sp.csr_matrix(model.T[action] @ spread)
+    updates.sort_indices()
+    return updates
+
+
+def to_prism(model: Model) -> str:
+    """The PRISM program of ``model`` (see the module docstring).
+
+    Parameters
+    ----------
+    model : Model
+        A well-formed model (checked first).
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    compiler.errors.ValidationError
+        If a row of T or O is not a distribution.
+    """
+    model = normalised(model, "prism")
+    n_s, n_o = model.num_states, model.num_observations
+    actions = PRISM_NAMES.unique(model.actions.names())
+    out = [
+        f"// {model.name}: exported by pomdpc (observations folded into the state)",
+        "pomdp",
+        "",
+        "observables o endobservables",
+        "",
+        "module pomdp_model",
+        "  started : bool init false;",
+        f"  s : [0..{max(n_s - 1, 0)}] init 0;",
+        f"  o : [0..{n_o + 1}] init {n_o + 1};",
+    ]
+    support = np.flatnonzero(model.b0 > 0).tolist()
+    draws = " + ".join(
+        f"{positional(model.b0[s])} : (started'=true) & (s'={s}) & (o'={n_o})" for s in support
+    )
+    out.append(f"  [{START_ACTION}] !started -> {draws};")
+    rewards = []
+    for a, name in enumerate(actions):
+        updates = _updates(model, a)
+        ptr, cols, vals = updates.indptr.tolist(), updates.indices.tolist(), updates.data.tolist()
+        for s in range(n_s):
+            branches = " + ".join(
+                f"{positional(p)} : (s'={c // n_o}) & (o'={c % n_o})"
+                for c, p in zip(cols[ptr[s] : ptr[s + 1]], vals[ptr[s] : ptr[s + 1]], strict=True)
+            )
+            out.append(f"  [{name}] started & s={s} -> {branches};")
+            if model.R[s, a] != 0:
+                rewards.append(f"  [{name}] started & s={s} : {positional(-model.R[s, a])};")
+    out += ["endmodule", "", f'rewards "{REWARD_MODEL}"', *rewards, "endrewards", ""]
+    for label, mangled in zip(model.labels, PRISM_NAMES.unique(model.labels), strict=True):
+        states = np.flatnonzero(model.labels[label]).tolist()
+        condition = " | ".join(f"s={s}" for s in states) if states else "false"
+        out.append(f'label "{mangled}" = started & ({condition});')
+    return "\n".join(out) + "\n"
+
+
+def write(model: Model, path: str | os.PathLike[str]) -> None:
+    """Write ``model`` as a PRISM POMDP program at ``path``, atomically.
+
+    Parameters
+    ----------
+    model : Model
+    path : path-like
+        Usually ``OUT/NAME.prism``.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from compiler.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["l", "r"]); A = FactoredSpace.flat(["listen"], "act")
+    >>> m = Model(S, A, FactoredSpace.flat(["z"], "obs"), [np.eye(2)], [np.ones((2, 1))],
+    ...           [[0.0], [0.0]], [0.5, 0.5], 0.9, name="t")
+    >>> out = pathlib.Path(tempfile.mkdtemp()) / "t.prism"
+    >>> write(m, out); out.read_text().count("[listen]")
+    2
+    """
+    text = to_prism(model)
+    with atomic_text(path) as handle:
+        handle.write(text)
