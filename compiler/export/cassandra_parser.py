@@ -29,39 +29,17 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..errors import Location, ModelFileError, PomdpcWarning, did_you_mean
-from .cassandra_tables import ALL, ProbabilityTable, RewardTable
-
-#: the 16 reserved words (case-sensitive); no name may be one of them
-KEYWORDS = frozenset(
-    "discount values states actions observations start include exclude "
-    "T O R uniform identity reset reward cost".split()
+from .cassandra_lexer import (
+    END,
+    KEYWORDS,
+    NAME,
+    PROBABILITY,
+    is_number,
+    is_probability,
+    locate,
+    tokenize,
 )
-
-#: the token grammar, used to find a token's line and column (a second scan, on demand)
-_TOKEN = re.compile(r"#[^\n]*|([^\s:*#]+|[:*])")
-_COMMENT = re.compile(r"#[^\n]*")
-_PROBABILITY = re.compile(r"\d+(?:\.\d*)?(?:[eE][+-]?\d+)?\Z")
-_NUMBER = re.compile(r"[+-]?\d+(?:\.\d*)?(?:[eE][+-]?\d+)?\Z")
-_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_\-]*\Z")
-_END = ""  # sentinel token past the end of the file
-
-
-def tokenize(text: str) -> list[str]:
-    r"""Split a ``.pomdp`` text into tokens: ``:``, ``*`` and runs of other non-blanks.
-
-    Comments (``#`` to the end of the line) are dropped. Splitting in C (``str.split``) is
-    ten times faster than a regular expression on the 19 MB RockSample_7_8; tokens are
-    checked (names, numbers) where the grammar uses them.
-
-    Examples
-    --------
-    >>> tokenize("T:a : * 0.5 # comment\nR: x")
-    ['T', ':', 'a', ':', '*', '0.5', 'R', ':', 'x']
-    """
-    if "#" in text:
-        text = _COMMENT.sub("", text)
-    return text.replace(":", " : ").replace("*", " * ").split()
-
+from .cassandra_tables import ALL, ProbabilityTable, RewardTable
 
 #: how a space's elements are named when the file gives only a count
 COUNT_PREFIX = {"states": "s", "actions": "a", "observations": "o"}
@@ -69,14 +47,6 @@ COUNT_PREFIX = {"states": "s", "actions": "a", "observations": "o"}
 SUM_TOLERANCE = 1e-5
 #: a start belief further than this from 1 is renormalised (with a warning)
 RENORMALISE_TOLERANCE = 1e-9
-
-
-def _is_number(token: str) -> bool:
-    return _NUMBER.match(token) is not None
-
-
-def _is_probability(token: str) -> bool:
-    return _PROBABILITY.match(token) is not None
 
 
 @dataclass
@@ -113,7 +83,7 @@ class CassandraParser:
         self.path = path
         self.tokens = tokenize(text)
         self.n_tokens = len(self.tokens)
-        self.tokens += [_END, _END, _END, _END]
+        self.tokens += [END, END, END, END]
         self.i = 0
         self.statements: list[int] = []  # first token of each T/O/R statement
         self.warnings: list[PomdpcWarning] = []
@@ -145,19 +115,7 @@ class CassandraParser:
     # -- locations and messages ------------------------------------------------------
     def location(self, token_index: int) -> Location:
         """File, line and column of token number ``token_index`` (end of file past the end)."""
-        position = len(self.text)
-        if token_index < self.n_tokens:
-            count = 0
-            for match in _TOKEN.finditer(self.text):
-                if match.group(1) is None:
-                    continue
-                if count == token_index:
-                    position = match.start(1)
-                    break
-                count += 1
-        line = self.text.count("\n", 0, position) + 1
-        column = position - (self.text.rfind("\n", 0, position) + 1) + 1
-        return Location(self.path, line, column)
+        return locate(self.text, self.path, token_index, self.n_tokens)
 
     def error(self, message: str, at: int, hint: str | None = None) -> ModelFileError:
         """A located :class:`ModelFileError` at token ``at`` (to be raised)."""
@@ -172,7 +130,7 @@ class CassandraParser:
 
     def _describe(self, at: int) -> str:
         token = self.tokens[at]
-        return "the end of the file" if token == _END else f"'{token}'"
+        return "the end of the file" if token == END else f"'{token}'"
 
     def _expect_colon(self, at: int, after: str) -> None:
         if self.tokens[at] != ":":
@@ -209,7 +167,7 @@ class CassandraParser:
         columns = {"T": states, "O": None if self.mdp else self.lookup["observations"]}
         appends = {"T": self.T.entry_lists(), "O": self.O.entry_lists()}
         statements = self.statements
-        probability = _PROBABILITY.match
+        probability = PROBABILITY.match
         while (
             columns.get(kind) is not None
             and tokens[i + 1] == ":"
@@ -237,7 +195,7 @@ class CassandraParser:
 
     def _unexpected(self, at: int) -> ModelFileError:
         token = self.tokens[at]
-        if _is_number(token):
+        if is_number(token):
             return self.error(
                 f"unexpected number {token} where a statement should begin",
                 at,
@@ -245,7 +203,7 @@ class CassandraParser:
             )
         statements = ["discount:", "values:", "states:", "actions:", "observations:"]
         statements += ["start:", "T:", "O:", "R:"]
-        if token == ":" and at > 0 and _NAME.match(self.tokens[at - 1]):
+        if token == ":" and at > 0 and NAME.match(self.tokens[at - 1]):
             # a misspelt keyword: a name list before it swallowed it as one more name
             word = self.tokens[at - 1]
             return self.error(
@@ -271,7 +229,7 @@ class CassandraParser:
     def _discount(self) -> None:
         self._once("discount")
         token = self.tokens[self.i]
-        if not _is_number(token):
+        if not is_number(token):
             raise self.error(
                 f"expected a number after 'discount:', found {self._describe(self.i)}", self.i
             )
@@ -327,7 +285,7 @@ class CassandraParser:
         else:
             end = first
             while tokens[end][:1].isalpha() and tokens[end] not in KEYWORDS:
-                if not _NAME.match(tokens[end]):
+                if not NAME.match(tokens[end]):
                     raise self.error(
                         f"illegal name '{tokens[end]}' in '{key}:'",
                         end,
@@ -390,10 +348,10 @@ class CassandraParser:
 
     def _numbers(self, at: int, count: int, what: str, *, signed: bool) -> np.ndarray:
         chunk = self.tokens[at : at + count]
-        check = _is_number if signed else _is_probability
+        check = is_number if signed else is_probability
         for k, token in enumerate(chunk):
             if not check(token):
-                if not signed and _is_number(token):
+                if not signed and is_number(token):
                     raise self.error(f"probability {token} in {what} has a sign", at + k)
                 raise self.error(
                     f"{what}: expected {count} {'numbers' if signed else 'probabilities'}, "
@@ -404,9 +362,9 @@ class CassandraParser:
 
     def _probability(self, at: int, what: str) -> float:
         token = self.tokens[at]
-        if _is_probability(token):
+        if is_probability(token):
             return float(token)
-        if _is_number(token):
+        if is_number(token):
             raise self.error(f"probability {token} in {what} has a sign", at)
         raise self.error(f"expected a probability for {what}, found {self._describe(at)}", at)
 
@@ -453,7 +411,7 @@ class CassandraParser:
             self.b0[self._ref("states", i)] = 1.0
             self.i = i + 1
             return
-        if n_s > 1 and token.isdigit() and not _is_number(tokens[i + 1]):
+        if n_s > 1 and token.isdigit() and not is_number(tokens[i + 1]):
             self.warn(
                 f"'start: {token}' read as the single state {token} (pomdp-solve and SARSOP "
                 "reject this form)",
@@ -567,7 +525,7 @@ class CassandraParser:
             return
         z = self._ref("observations", at + 8)
         token = tokens[at + 9]
-        if not _is_number(token):
+        if not is_number(token):
             raise self.error(f"expected a reward, found {self._describe(at + 9)}", at + 9)
         table.set(a, s, s2, z, float(token), k)
         self.i = at + 10

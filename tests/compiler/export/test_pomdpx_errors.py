@@ -5,6 +5,7 @@ import sys
 
 import numpy as np
 import pytest
+from test_cassandra_errors import position
 from test_pomdpx_grammar import B0, O_HALF, T_IDENTITY, VALVE2, flat_file, reward
 
 from compiler.errors import ModelFileError, ValidationError
@@ -96,12 +97,6 @@ CASES = [
     ),
     ("discount", GOOD.replace("<Discount>0.9", "<Discount>nine"), "<Discount>nine", "not a number"),
 ]
-
-
-def position(text, marker):
-    offset = text.index(marker)
-    line = text.count("\n", 0, offset) + 1
-    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
 
 
 @pytest.mark.parametrize(
