@@ -52,6 +52,8 @@ COLUMNS = [
     ("reference", 10, ".6g"),
     ("s_to_1pct", 9, ".2f"),
     ("sarsop_s_to_1pct", 9, ""),
+    ("cpp_s_to_1pct", 9, ".2f"),
+    ("ratio", 6, ".2f"),
 ]
 
 
@@ -128,6 +130,40 @@ def run_one(model_path: str, method: str, timeout: float, reference: float | Non
     }
 
 
+def sarsop_time_to(binary: str, model: Path, timeout: float, reference: float | None) -> dict:
+    """Run the C++ ``pomdpsol`` on ``model``; its final bounds and first time within 1%.
+
+    Parses its progress table (time, #trial, #backup, LB, UB, ...). For the side-by-side
+    ratio only: the binary is built outside the project (see REFERENCE.md).
+    """
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as scratch:
+        done = subprocess.run(
+            [binary, "--timeout", str(timeout), str(model), "-o", f"{scratch}/out.policy"],
+            capture_output=True,
+            text=True,
+            cwd=scratch,
+        )
+    rows = []
+    for line in done.stdout.splitlines():
+        parts = line.split()
+        if len(parts) >= 5:
+            try:
+                rows.append([float(x) for x in parts[:5]])
+            except ValueError:
+                continue
+    if not rows:
+        return {"cpp_status": f"no progress table (exit {done.returncode})"}
+    reached = None
+    if reference is not None:
+        for seconds, _, _, lower, _ in rows:
+            if lower >= reference - 0.01 * abs(reference):
+                reached = seconds
+                break
+    return {"cpp_lower": rows[-1][3], "cpp_upper": rows[-1][4], "cpp_s_to_1pct": reached}
+
+
 def _cell(row: dict, key: str, width: int, spec: str) -> str:
     value = row.get(key)
     text = "-" if value is None else str(value)
@@ -144,6 +180,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--timeout", type=float, default=60.0)
     parser.add_argument("--markdown", action="store_true", help="print a markdown table")
     parser.add_argument("--json", metavar="FILE", help="also write the rows as JSON")
+    parser.add_argument(
+        "--sarsop-binary",
+        metavar="POMDPSOL",
+        help="also run this C++ pomdpsol right after ours on each model (same time limit) and "
+        "report the ratio of the times to reach 1%% of the reference lower bound",
+    )
     parser.add_argument(
         "--one", nargs=4, metavar=("MODEL", "METHOD", "TIMEOUT", "REF"), help=argparse.SUPPRESS
     )
@@ -184,6 +226,11 @@ def main(argv: list[str] | None = None) -> int:
             row = json.loads(done.stdout.strip().splitlines()[-1])
             row["reference"] = reference
             row["sarsop_s_to_1pct"] = ref_row.get("s to 1%") or "-"
+            if args.sarsop_binary and path.suffix.lower() in (".pomdp", ".pomdpx"):
+                row.update(sarsop_time_to(args.sarsop_binary, path, args.timeout, reference))
+                ours, theirs = row.get("s_to_1pct"), row.get("cpp_s_to_1pct")
+                if ours is not None and theirs:
+                    row["ratio"] = ours / theirs
             rows.append(row)
             cells = [_cell(row, key, width, spec) for key, width, spec in COLUMNS]
             if args.markdown:

@@ -63,7 +63,9 @@ class BeliefTree:
         self.edge_lower = GrowingArray(np.float64)
         self.edge_best = GrowingArray(np.int64)
         self.edge_upper = GrowingArray(np.float64)
-        self.edge_upper_stamp = GrowingArray(np.int64)  # next pair id to fold in (-1: none yet)
+        self.edge_upper_stamp = GrowingArray(
+            np.int64
+        )  # next pair id to fold in (-1: not evaluated)
         self.edge_child = GrowingArray(np.int64)
         self.edge_observation = GrowingArray(np.int64)
         self._successors: dict[int, Successors] = {}

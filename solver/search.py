@@ -189,6 +189,9 @@ class BoundSearch:
         actions = tree.edge_action.view()[edges]
         edge_upper = tree.edge_upper.view()[edges]
         stamps = tree.edge_upper_stamp.view()[edges]
+        if stamps.size and stamps[0] < 0:  # first visit: corner and plane terms of every edge
+            edge_upper[:] = self.upper.base(succ.support, succ.joint)
+            stamps[:] = 0
         q_upper = succ.rewards + sm.discount * np.bincount(
             actions, edge_upper, minlength=sm.num_actions
         )
@@ -200,9 +203,8 @@ class BoundSearch:
             since = int(stamps[mine][0])
             if since == self.upper.next_id:
                 break
-            previous = edge_upper[mine] if since >= 0 else None
             values, stamp = self.upper.evaluate(
-                succ.support, succ.joint[:, mine], max(since, 0), previous
+                succ.support, succ.joint[:, mine], since, edge_upper[mine]
             )
             edge_upper[mine] = values
             stamps[mine] = stamp

@@ -17,7 +17,6 @@ import json
 import math
 import sys
 from pathlib import Path
-from typing import Any
 
 from ..errors import Location, ModelFileError, PomdpcError
 
@@ -63,21 +62,6 @@ def _check_policy_path(path: Path) -> None:
         )
 
 
-def _save_policy(policy: Any, path: Path, model: Any) -> None:
-    if path.suffix.lower() == ".npz":
-        policy.save(path)
-        return
-    try:
-        from solver.policy_xml import write_policy
-    except ImportError:
-        raise ModelFileError(
-            "writing SARSOP .policy files is not available in this installation",
-            Location(str(path)),
-            "write a .npz policy instead",
-        ) from None
-    write_policy(policy, path, model=model)
-
-
 def run_solve(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc solve``."""
     from compiler.io import load_model
@@ -101,7 +85,9 @@ def run_solve(args: argparse.Namespace) -> int:
     if display is not None:
         display.final()
     if args.output:
-        _save_policy(policy, Path(args.output), model)
+        from solver.policy_io import save_policy
+
+        save_policy(policy, Path(args.output), model=model)
     if args.plot:
         from solver.plot import plot_history
 

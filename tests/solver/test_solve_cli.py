@@ -48,3 +48,19 @@ def test_bad_policy_suffix_is_a_located_error(tiger_file, tmp_path, capsys) -> N
 def test_missing_model_is_an_error_not_a_traceback(tmp_path, capsys) -> None:  # noqa: ANN001
     assert main(["solve", str(tmp_path / "nope.pomdp")]) == 2
     assert "error: no such file" in capsys.readouterr().err
+
+
+def test_sarsop_policy_xml_output_reads_back(tiger_file, tmp_path, capsys) -> None:  # noqa: ANN001
+    from solver.policy_xml import read_policy
+
+    out = tmp_path / "tiger.policy"
+    assert main(["solve", str(tiger_file), "--timeout", "20", "--quiet", "-o", str(out)]) == 0
+    assert out.read_text().startswith("<?xml")
+    policy = read_policy(out)
+    assert policy.value(tiger().b0) == pytest.approx(TIGER_VALUE, abs=2e-3)
+
+
+def test_plot_option_writes_a_png(tiger_file, tmp_path) -> None:  # noqa: ANN001
+    png = tmp_path / "bounds.png"
+    assert main(["solve", str(tiger_file), "--timeout", "20", "--quiet", "--plot", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
