@@ -131,3 +131,18 @@ def test_correlated_dynamics_fall_back_to_one_joint_state_variable(tmp_path):
     assert "<ValueEnum>hall_open_low hall_open_high" in text
     again = read(tmp_path / "joint.pomdpx")
     assert again.allclose(model) and again.states == model.states
+
+
+SCENARIOS = sorted((Path(__file__).resolve().parents[3] / "scenarios").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.name for p in SCENARIOS])
+def test_bundled_scenarios_round_trip_and_validate(path, tmp_path):
+    from compiler.io import load_model
+
+    model = load_model(path)
+    write(model, tmp_path / "scenario.pomdpx")
+    schema().validate(str(tmp_path / "scenario.pomdpx"))
+    again = read(tmp_path / "scenario.pomdpx")
+    assert again.allclose(model)
+    assert again.states == model.states and again.observations == model.observations
