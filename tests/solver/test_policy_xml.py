@@ -230,3 +230,17 @@ def test_actions_and_sizes_are_checked_against_the_model(tmp_path, monkeypatch):
 def test_sets_the_lower_bound_from_the_model():
     policy = read_policy(DATA / "valve.policy", tiger())
     assert policy.lower == pytest.approx(max(-42.1649, -37.3018))
+
+
+def test_pomdp_py_reads_what_we_write(tmp_path):
+    conversion = pytest.importorskip(
+        "pomdp_py.utils.interfaces.conversion", reason="pomdp-py is not installed (optional)"
+    )
+    path = tmp_path / "tiger.policy"
+    policy = AlphaVectorPolicy(np.array([[19.3711, 19.3711], [28.4025, -81.5975]]), [0, 2])
+    write_policy(policy, path, tiger())
+    names = ["listen", "open-left", "open-right"]
+    theirs = conversion.AlphaVectorPolicy.construct(path, ["left", "right"], names)
+    assert [(list(v), a) for v, a in theirs.alphas] == [
+        (row.tolist(), names[a]) for row, a in zip(policy.vectors, policy.actions, strict=True)
+    ]
