@@ -172,7 +172,15 @@ def _find_header(text: str) -> re.Match[str] | None:
 
 
 def read_file_bytes(file: Path) -> bytes:
-    """The bytes of a model file; a missing or unreadable file is a :class:`ModelFileError`."""
+    """The bytes of a model file; a missing or unreadable file is a :class:`ModelFileError`.
+
+    Examples
+    --------
+    >>> read_file_bytes(Path("no/such.pomdp"))
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ModelFileError: no/such.pomdp: error: no such file
+    """
     try:
         return file.read_bytes()
     except FileNotFoundError:

@@ -54,17 +54,29 @@ def tokenize(text: str) -> list[str]:
 
 
 def is_number(token: str) -> bool:
-    """True for a signed or unsigned integer or float (``-1``, ``0.5``, ``9e-1``, ``1.``)."""
+    """True for a signed or unsigned integer or float (``-1``, ``0.5``, ``9e-1``, ``1.``).
+
+    Examples
+    --------
+    >>> [is_number(t) for t in ("-1", "9e-1", "1.", ".5", "nan", "1_0")]
+    [True, True, True, False, False, False]
+    """
     return NUMBER.match(token) is not None
 
 
 def is_probability(token: str) -> bool:
-    """True for an unsigned number (probabilities take no sign in the grammar)."""
+    """True for an unsigned number (probabilities take no sign in the grammar).
+
+    Examples
+    --------
+    >>> is_probability("0.25"), is_probability("+0.25")
+    (True, False)
+    """
     return PROBABILITY.match(token) is not None
 
 
 def locate(text: str, path: str, token_index: int, n_tokens: int) -> Location:
-    """File, line and column of token number ``token_index`` of ``text``.
+    r"""File, line and column of token number ``token_index`` of ``text``.
 
     Parameters
     ----------
@@ -80,6 +92,11 @@ def locate(text: str, path: str, token_index: int, n_tokens: int) -> Location:
     Returns
     -------
     Location
+
+    Examples
+    --------
+    >>> str(locate("T: a # note\nR: b", "m.pomdp", 4, 6))
+    'm.pomdp:2:2'
     """
     position = len(text)
     if token_index < n_tokens:

@@ -11,6 +11,9 @@ entry (:mod:`compiler.export.cassandra_tables`), ``reset`` sets a row to the sta
 ``O`` is indexed by the end state, and rewards given per ``(s, a, s', z)`` are folded into
 ``R(s, a)``.
 
+The grammar is one class (hence the module's length); its tokens live in
+:mod:`compiler.export.cassandra_lexer` and its tables in :mod:`compiler.export.cassandra_tables`.
+
 Examples
 --------
 >>> p = CassandraParser("discount: 0.9 states: 2 actions: a observations: 1 T: a identity "

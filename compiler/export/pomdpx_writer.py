@@ -53,7 +53,15 @@ class Axis:
 
 
 def written_spaces(spaces: dict[str, FactoredSpace], layout: dict[str, str]) -> dict:
-    """The spaces as a file written with ``layout`` declares them (mangled value names)."""
+    """The spaces as a file written with ``layout`` declares them (mangled value names).
+
+    Examples
+    --------
+    >>> from compiler.space import Variable
+    >>> S = FactoredSpace([Variable("room", ("a b", "c")), Variable("lamp", ("on", "off"))])
+    >>> written_spaces({"states": S}, {"states": "joint"})["states"].names()[:2]
+    ['a_b_on', 'a_b_off']
+    """
     out = {}
     for key, space in spaces.items():
         if layout.get(key, "factored") == "joint" and not space.is_flat:
