@@ -147,7 +147,7 @@ class _Perception:
     rule: Rule
     actions: np.ndarray
     location: tuple[str, str] | None
-    metrics: dict[str, list[list[float]]]
+    metrics: dict[str, np.ndarray]
     origin: dict[str, Any]
 
 
@@ -492,7 +492,7 @@ def _perception(
         raise rule_error(
             rule, "condition", "perception rules can be restricted by location and actions only"
         )
-    metrics: dict[str, list[list[float]]] = {}
+    metrics: dict[str, np.ndarray] = {}
     for name, spec in dict(fields["params"].get("metrics", {})).items():
         try:
             variable = spaces.states.variable(name)
@@ -502,7 +502,7 @@ def _perception(
         except (MetricError, OSError, ScenarioError) as exc:
             hint = f"check the parameters of {' -> '.join(block.chain)}"
             raise block_error(rule, block, str(exc), hint) from None
-        metrics[name] = metric.tolist()
+        metrics[name] = metric  # an array: provenance converts it in one call
     location = None
     if "location" in arguments:
         values = _values(arguments["location"])

@@ -80,9 +80,8 @@ def _entries(model) -> dict[tuple[str, int, int, int], float]:
     return out
 
 
-def _attributed(model, table, a, r, c, instance, parameter) -> bool:
-    col = None if table == "R" else c
-    for step in trace_entry(model, table, a, r, col):
+def _uses(steps, instance, parameter) -> bool:
+    for step in steps:
         used = step.op.origin.get("parameters", {})
         if any(
             name.split(".")[-1] == parameter and record["from"] == instance
@@ -90,6 +89,18 @@ def _attributed(model, table, a, r, c, instance, parameter) -> bool:
         ):
             return True
     return False
+
+
+def _attributed(model, entries, instance, parameter) -> set:
+    """Entries whose trace names an op that used ``instance``'s ``parameter``."""
+    rows = {key[:3] for key in entries}
+    hot = {row for row in rows if _uses(trace_entry(model, *row), instance, parameter)}
+    return {
+        key
+        for key in entries
+        if key[:3] in hot
+        and (key[0] == "R" or _uses(trace_entry(model, *key), instance, parameter))
+    }
 
 
 @pytest.mark.parametrize(
@@ -116,11 +127,7 @@ def test_changing_one_parameter_changes_exactly_the_entries_explain_attributes_t
     old, new = _entries(before), _entries(after)
     changed = {k for k in old.keys() | new.keys() if not np.isclose(old.get(k, 0), new.get(k, 0))}
     assert changed, "the parameter must matter"
-    attributed = {
-        key
-        for key in old.keys() | new.keys()
-        if _attributed(after, key[0], key[1], key[2], key[3], instance, parameter)
-    }
+    attributed = _attributed(after, old.keys() | new.keys(), instance, parameter)
     assert changed == attributed
 
 
