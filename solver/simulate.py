@@ -38,6 +38,8 @@ from .policy import AlphaVectorPolicy, Policy
 
 #: Beliefs held at once are capped at about this many numbers (episodes x states).
 BATCH_ENTRIES = 4_000_000
+#: Models with at most this many states are simulated with dense arrays.
+DENSE_STATES = 128
 
 
 @runtime_checkable
@@ -58,42 +60,76 @@ class Controller(Protocol):
 
 
 class BatchFilter:
-    """Bayes filter over a batch of sparse beliefs: one sparse product per action taken.
+    """Bayes filter over a batch of beliefs: one matrix product per action taken.
 
-    ``b'(s') ∝ O[a][s', o] * sum_s T[a][s, s'] b(s)`` for every row; beliefs stay CSR, so
-    a belief concentrated on a few states costs only those states.
+    ``b'(s') ∝ O[a][s', o] * sum_s T[a][s, s'] b(s)`` for every row. Small models (up to
+    :data:`DENSE_STATES` states) keep dense arrays, where numpy beats sparse bookkeeping;
+    larger ones keep CSR beliefs, so a belief on a few states costs only those states.
 
     Parameters
     ----------
     model : Model
+    dense : bool, optional
+        Force the dense (True) or sparse (False) representation.
 
     Examples
     --------
     >>> import numpy as np
     >>> from solver.testing_models import tiger
-    >>> beliefs = BatchFilter(tiger()).update(np.full((2, 2), 0.5), [0, 0], [0, 1])
-    >>> beliefs.toarray()
+    >>> BatchFilter(tiger()).update(np.full((2, 2), 0.5), [0, 0], [0, 1])
     array([[0.85, 0.15],
            [0.15, 0.85]])
     """
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model, dense: bool | None = None):
         self.model = model
-        # row o of O[a].T is the likelihood of observation o over end states
-        self.likelihoods = [o.T.tocsr() for o in model.O]
+        self.dense = model.num_states <= DENSE_STATES if dense is None else dense
+        if self.dense:
+            self.transitions: list[Any] = [t.toarray() for t in model.T]
+            self.likelihoods: list[Any] = [o.T.toarray() for o in model.O]
+        else:
+            self.transitions = list(model.T)
+            # row o of O[a].T is the likelihood of observation o over end states
+            self.likelihoods = [o.T.tocsr() for o in model.O]
 
-    def update(self, beliefs: Any, actions: Any, observations: Any) -> sp.csr_matrix:
-        """Posterior beliefs, shape ``(E, |S|)``.
+    def initial(self, episodes: int) -> Any:
+        """``episodes`` copies of ``b0`` (dense array or CSR, as this filter keeps them)."""
+        if self.dense:
+            return np.tile(self.model.b0, (episodes, 1))
+        return sp.csr_matrix(self.model.b0[None, :])[np.zeros(episodes, dtype=np.int64)]
+
+    def update(self, beliefs: Any, actions: Any, observations: Any) -> Any:
+        """Posterior beliefs, shape ``(E, |S|)``: a dense array or CSR, as :meth:`initial`.
 
         A row whose observation had probability 0 keeps its prediction (renormalised).
         """
-        beliefs = sp.csr_matrix(beliefs)
         actions = np.asarray(actions, dtype=np.int64)
         observations = np.asarray(observations, dtype=np.int64)
+        if self.dense:
+            dense = beliefs.toarray() if sp.issparse(beliefs) else np.asarray(beliefs, float)
+            return self._update_dense(dense, actions, observations)
+        return self._update_sparse(sp.csr_matrix(beliefs), actions, observations)
+
+    def _update_dense(
+        self, beliefs: np.ndarray, actions: np.ndarray, observations: np.ndarray
+    ) -> np.ndarray:
+        out = np.empty_like(beliefs)
+        for action in np.unique(actions):
+            rows = np.flatnonzero(actions == action)
+            predicted = beliefs[rows] @ self.transitions[action]
+            joint = predicted * self.likelihoods[action][observations[rows]]
+            impossible = joint.sum(axis=1) <= 0.0
+            joint[impossible] = predicted[impossible]  # rather than divide by zero
+            out[rows] = joint / joint.sum(axis=1, keepdims=True)
+        return out
+
+    def _update_sparse(
+        self, beliefs: sp.csr_matrix, actions: np.ndarray, observations: np.ndarray
+    ) -> sp.csr_matrix:
         blocks, order = [], []
         for action in np.unique(actions):
             rows = np.flatnonzero(actions == action)
-            predicted = beliefs[rows] @ self.model.T[action]
+            predicted = beliefs[rows] @ self.transitions[action]
             joint = predicted.multiply(self.likelihoods[action][observations[rows]]).tocsr()
             totals = np.asarray(joint.sum(axis=1)).ravel()
             impossible = totals <= 0.0
@@ -125,19 +161,18 @@ class BeliefController:
         self.model = model
         self.policy = policy
         self.filter = BatchFilter(model)
-        self.beliefs = sp.csr_matrix((0, model.num_states))
+        self.beliefs: Any = self.filter.initial(0)
 
     def reset(self, episodes: int) -> None:
         """Every episode starts at ``b0``."""
-        b0 = sp.csr_matrix(self.model.b0[None, :])
-        self.beliefs = b0[np.zeros(episodes, dtype=np.int64)]
+        self.beliefs = self.filter.initial(episodes)
 
     def act(self) -> np.ndarray:
         """Best action of every belief."""
         if isinstance(self.policy, AlphaVectorPolicy):
             scores = np.asarray(self.beliefs @ self.policy.vectors.T)
             return self.policy.actions[np.argmax(scores, axis=1)]
-        dense = self.beliefs.toarray()
+        dense = self.beliefs.toarray() if sp.issparse(self.beliefs) else self.beliefs
         return np.array([self.policy.action(b) for b in dense], dtype=np.int64)
 
     def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
@@ -179,6 +214,47 @@ def sample_rows(matrix: sp.csr_matrix, rows: np.ndarray, rng: np.random.Generato
     positions = np.searchsorted(cumulative, targets, side="right")
     positions = np.clip(positions, starts, ends - 1)  # rounding at a row's end
     return sub.indices[positions]
+
+
+class RowSampler:
+    """Draw one column per requested row of a row-stochastic matrix, again and again.
+
+    Small matrices keep dense cumulative rows (one comparison per draw); large ones sample
+    from the CSR data with :func:`sample_rows`.
+
+    Examples
+    --------
+    >>> import numpy as np, scipy.sparse as sp
+    >>> m = sp.csr_matrix(np.array([[0.0, 1.0, 0.0], [0.5, 0.0, 0.5]]))
+    >>> RowSampler(m).sample(np.array([0, 0, 0]), np.random.default_rng(0)).tolist()
+    [1, 1, 1]
+    """
+
+    def __init__(self, matrix: sp.csr_matrix, dense: bool | None = None):
+        self.matrix = sp.csr_matrix(matrix)
+        rows, cols = self.matrix.shape
+        if dense is None:
+            dense = cols <= DENSE_STATES and rows * cols <= BATCH_ENTRIES
+        self.cumulative: np.ndarray | None = None
+        if dense:
+            probabilities = self.matrix.toarray()
+            self.cumulative = np.cumsum(probabilities, axis=1)
+            # rounding may put a draw past the last column with mass: clamp to it
+            self.last = cols - 1 - np.argmax(probabilities[:, ::-1] > 0, axis=1)
+
+    def sample(self, rows: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """One column index per entry of ``rows``."""
+        if self.cumulative is None:
+            return sample_rows(self.matrix, rows, rng)
+        cumulative = self.cumulative[rows]
+        totals = cumulative[:, -1]
+        if np.any(totals <= 0.0):
+            raise ValueError(
+                f"row {rows[np.flatnonzero(totals <= 0.0)[0]]} has no probability mass"
+            )
+        targets = rng.random(rows.shape[0]) * totals
+        drawn = np.sum(cumulative <= targets[:, None], axis=1)
+        return np.minimum(drawn, self.last[rows])
 
 
 @dataclass
@@ -293,11 +369,13 @@ def simulate(
     controller = policy if isinstance(policy, Controller) else BeliefController(model, policy)
     rng = np.random.default_rng(seed)
     batch = max(1, BATCH_ENTRIES // model.num_states)
-    b0 = sp.csr_matrix(model.b0[None, :])
+    start_sampler = RowSampler(sp.csr_matrix(model.b0[None, :]))
+    transitions = [RowSampler(t) for t in model.T]
+    emissions = [RowSampler(o) for o in model.O]
     returns = np.zeros(episodes)
     for start in range(0, episodes, batch):
         count = min(batch, episodes - start)
-        states = sample_rows(b0, np.zeros(count, dtype=np.int64), rng)
+        states = start_sampler.sample(np.zeros(count, dtype=np.int64), rng)
         controller.reset(count)
         weight = 1.0
         total = np.zeros(count)
@@ -308,8 +386,8 @@ def simulate(
             observations = np.empty_like(states)
             for action in np.unique(actions):
                 rows = np.flatnonzero(actions == action)
-                next_states[rows] = sample_rows(model.T[action], states[rows], rng)
-                observations[rows] = sample_rows(model.O[action], next_states[rows], rng)
+                next_states[rows] = transitions[action].sample(states[rows], rng)
+                observations[rows] = emissions[action].sample(next_states[rows], rng)
             controller.observe(actions, observations)
             states = next_states
             weight *= model.discount

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from compiler.model import belief_update
 from solver.exact import exact_value_iteration
 from solver.policy import AlphaVectorPolicy
-from solver.simulate import BatchFilter, Controller, sample_rows, simulate
+from solver.simulate import BatchFilter, Controller, RowSampler, simulate
 from solver.testing_models import TIGER_VALUE, random_model, tiger
 
 
@@ -114,27 +114,38 @@ def test_batch_filter_matches_the_single_belief_update(seed, n_states, n_actions
     beliefs = rng.dirichlet(np.ones(n_states), size=6)
     actions = rng.integers(0, n_actions, size=6)
     observations = rng.integers(0, n_obs, size=6)
-    batch = BatchFilter(model).update(beliefs, actions, observations).toarray()
+    batch = BatchFilter(model, dense=True).update(beliefs, actions, observations)
+    sparse = BatchFilter(model, dense=False).update(beliefs, actions, observations)
+    np.testing.assert_allclose(sparse.toarray(), batch, atol=1e-12)
     for row, (b, a, o) in enumerate(zip(beliefs, actions, observations, strict=True)):
         single, probability = belief_update(model, b, int(a), int(o))
         expected = single if probability > 0 else single / single.sum()
         np.testing.assert_allclose(batch[row], expected, atol=1e-12)
 
 
-def test_sample_rows_follows_the_distribution():
+@pytest.mark.parametrize("dense", [True, False])
+def test_row_sampler_follows_the_distribution(dense):
     import scipy.sparse as sp
 
     matrix = sp.csr_matrix(np.array([[0.2, 0.0, 0.8], [0.0, 1.0, 0.0], [0.5, 0.25, 0.25]]))
     rows = np.repeat([0, 1, 2], 20_000)
-    draws = sample_rows(matrix, rows, np.random.default_rng(0))
+    draws = RowSampler(matrix, dense=dense).sample(rows, np.random.default_rng(0))
     for r in range(3):
         counts = np.bincount(draws[rows == r], minlength=3) / 20_000
         expected = matrix[r].toarray().ravel()
-        assert np.all(
-            np.abs(counts - expected) <= 4 * np.sqrt(expected * (1 - expected) / 20_000) + 1e-12
-        )
+        sigma = np.sqrt(expected * (1 - expected) / 20_000)
+        assert np.all(np.abs(counts - expected) <= 4 * sigma + 1e-12)
+    empty = RowSampler(sp.csr_matrix((2, 2)), dense=dense)
     with pytest.raises(ValueError, match="row 0 has no probability mass"):
-        sample_rows(sp.csr_matrix((2, 2)), np.array([0]), np.random.default_rng(0))
+        empty.sample(np.array([0]), np.random.default_rng(0))
+
+
+def test_large_models_take_the_sparse_path():
+    model = random_model(200, 2, 2, seed=1)
+    assert not BatchFilter(model).dense and BatchFilter(random_model(5, 2, 2)).dense
+    policy = AlphaVectorPolicy(np.random.default_rng(0).normal(size=(4, 200)), [0, 1, 0, 1])
+    result = simulate(model, policy, episodes=30, horizon=10, seed=0)
+    assert result.returns.shape == (30,) and np.isfinite(result.mean)
 
 
 def test_bad_arguments():
