@@ -9,10 +9,11 @@ read has errors. Outputs are written atomically by the writers (:mod:`compiler.a
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from ..errors import Location, ModelFileError, PomdpcWarning, ScenarioError
@@ -113,6 +114,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 # -- compile -------------------------------------------------------------------------------
 
 
+@contextlib.contextmanager
+def _writing(target: Path) -> Iterator[None]:
+    """Turn a failed write (no such folder, a file in the way, no space) into a located error."""
+    try:
+        yield
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        raise ModelFileError(f"cannot write the model: {reason}", Location(str(target))) from None
+
+
 def _compile_scenario(path: str) -> Model:
     if Path(path).suffix.lower() not in SCENARIO_SUFFIXES:
         raise ScenarioError(
@@ -130,14 +141,19 @@ def run_compile(args: argparse.Namespace) -> int:
     writers = [writer_for(name.strip()) for name in args.format.split(",") if name.strip()]
     if not writers:
         raise ModelFileError("no output format given", None, f"e.g. --format {DEFAULT_FORMATS}")
+    outdir = Path(args.output_dir)
+    if outdir.exists() and not outdir.is_dir():
+        raise ModelFileError(
+            "the output folder is a file", Location(str(outdir)), "choose another -o OUTDIR"
+        )
     start = time.perf_counter()
     model = _compile_scenario(args.scenario)
     seconds = time.perf_counter() - start
-    outdir = Path(args.output_dir)
     written = []
     for write, suffix in writers:
         target = outdir / f"{model.name}{suffix}"
-        write(model, target)
+        with _writing(target):
+            write(model, target)
         written.append(str(target))
     writing = time.perf_counter() - start - seconds
     print(
@@ -206,7 +222,8 @@ def run_validate(args: argparse.Namespace) -> int:
 def run_convert(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc convert``."""
     model = load_model(args.source)
-    save_model(model, args.target)
+    with _writing(Path(args.target)):
+        save_model(model, args.target)
     print(
         f"{args.source} -> {args.target}: |S|={model.num_states} |A|={model.num_actions} "
         f"|O|={model.num_observations}"

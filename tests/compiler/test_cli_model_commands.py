@@ -196,3 +196,17 @@ def test_every_command_has_help(capsys):
             main([command, "--help"])
         assert info.value.code == 0
         assert "usage: pomdpc " + command in capsys.readouterr().out
+
+
+def test_unwritable_outputs_are_located_errors(tmp_path, capsys):
+    in_the_way = tmp_path / "afile"
+    in_the_way.write_text("")
+    code, _, err = run(capsys, "compile", TIGER, "-o", in_the_way)
+    assert code == 2
+    assert (
+        err.strip()
+        == f"{in_the_way}: error: the output folder is a file (choose another -o OUTDIR)"
+    )
+    blocked = in_the_way / "sub" / "tiger.npz"
+    code, _, err = run(capsys, "convert", TIGER, blocked)
+    assert code == 2 and err.startswith(f"{blocked}: error: cannot write the model: ")
