@@ -124,13 +124,13 @@ def _writing(target: Path) -> Iterator[None]:
         raise ModelFileError(f"cannot write the model: {reason}", Location(str(target))) from None
 
 
-def _compile_scenario(path: str) -> Model:
+def _require_scenario(path: str, hint: str) -> None:
     if Path(path).suffix.lower() not in SCENARIO_SUFFIXES:
-        raise ScenarioError(
-            "not a scenario file (expected .yaml or .yml)",
-            Location(path),
-            "to change the format of an existing model use 'pomdpc convert'",
-        )
+        raise ScenarioError("not a scenario file (expected .yaml or .yml)", Location(path), hint)
+
+
+def _compile_scenario(path: str) -> Model:
+    _require_scenario(path, "to change the format of an existing model use 'pomdpc convert'")
     from ..scenario import compile_file
 
     return compile_file(path)
@@ -238,5 +238,6 @@ def run_explain(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc explain``."""
     from ..scenario_explain import explain_entry
 
+    _require_scenario(args.scenario, "explain traces the ops of a scenario")
     print(explain_entry(args.scenario, args.table, args.names))
     return 0
