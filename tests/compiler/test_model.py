@@ -73,3 +73,15 @@ def test_belief_update_is_bayes():
     predicted = m.T[0].T @ m.b0
     joint = predicted * m.O[0][:, 1].toarray().ravel()
     assert np.allclose(b, joint / joint.sum()) and np.isclose(p, joint.sum())
+
+
+def test_atomic_outputs_get_ordinary_permissions(tmp_path):
+    import os
+    import stat
+
+    valve().save(tmp_path / "m.npz")
+    mode = stat.S_IMODE(os.stat(tmp_path / "m.npz").st_mode)
+    mask = os.umask(0)
+    os.umask(mask)
+    assert mode == 0o666 & ~mask
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
