@@ -136,7 +136,7 @@ def _pair_keys(observation_matrix: sp.csr_matrix, n_o: int) -> np.ndarray:
     return coo.row.astype(np.int64) * n_o + coo.col
 
 
-def _successors(model: Model, layout: ProductLayout, action: int) -> sp.csr_matrix:
+def successors(model: Model, layout: ProductLayout, action: int) -> sp.csr_matrix:
     """``(|S|, #pairs)``: row ``s`` is the distribution over ``(s', o)`` states under ``a``."""
     n_o = model.num_observations
     keys = layout.pair_states * n_o + layout.pair_observations
@@ -145,9 +145,9 @@ def _successors(model: Model, layout: ProductLayout, action: int) -> sp.csr_matr
     spread = sp.csr_matrix(
         (coo.data, (coo.row, columns)), shape=(model.num_states, len(keys))
     )  # spread[s', pair(s', o)] = O[a][s', o]
-    successors = sp.csr_matrix(model.T[action] @ spread)
-    successors.sort_indices()
-    return successors
+    result = sp.csr_matrix(model.T[action] @ spread)
+    result.sort_indices()
+    return result
 
 
 def _row_blocks(matrix: sp.csr_matrix, offset: int, header: list[str]) -> list[str]:
@@ -175,7 +175,7 @@ def _chunks(model: Model) -> Iterator[str]:
     for a, name in enumerate(actions):
         costs = (-model.R[:, a] + 0.0).tolist()
         header = [f"\taction {name} [{c!r}]\n" for c in costs]
-        blocks.append(_row_blocks(_successors(model, layout, a), layout.first_pair, header))
+        blocks.append(_row_blocks(successors(model, layout, a), layout.first_pair, header))
     bodies = ["".join(per_state) for per_state in zip(*blocks, strict=True)]
     del blocks
 

@@ -17,7 +17,8 @@ action labels. The reward structure ``"cost"`` holds ``-R(s, a)`` per action and
 
 Names: PRISM identifiers ``[A-Za-z_][A-Za-z0-9_]*`` (no ``-``), not keywords; action labels
 and labels are mangled by :data:`PRISM_NAMES`, with ``init``, ``deadlock`` (Storm's own
-labels), ``start`` and the variable names reserved. Numbers are written without exponents.
+labels), ``start`` and the variable names reserved. Numbers are ``repr`` of floats (Storm's
+PRISM parser takes exponents).
 
 Examples
 --------
@@ -38,10 +39,10 @@ from __future__ import annotations
 import os
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..atomic import atomic_text
 from ..model import Model
+from .drn import product_layout, successors
 from .lexical import NameRule, positional
 from .preflight import normalised
 
@@ -60,19 +61,6 @@ PRISM_NAMES = NameRule(
     strip="",
     reserved=PRISM_KEYWORDS | {START_ACTION, "deadlock", "s", "o", "started"},
 )
-
-
-def _updates(model: Model, action: int) -> sp.csr_matrix:
-    """``(|S|, |S| |O|)``: row ``s`` is ``P(s', o | s, a)`` at column ``s' |O| + o``."""
-    n_o = model.num_observations
-    coo = model.O[action].tocoo()
-    spread = sp.csr_matrix(
-        (coo.data, (coo.row, coo.row.astype(np.int64) * n_o + coo.col)),
-        shape=(model.num_states, model.num_states * n_o),
-    )
-    updates = sp.csr_matrix(model.T[action] @ spread)
-    updates.sort_indices()
-    return updates
 
 
 def to_prism(model: Model) -> str:
@@ -112,15 +100,20 @@ def to_prism(model: Model) -> str:
     )
     out.append(f"  [{START_ACTION}] !started -> {draws};")
     rewards = []
+    layout = product_layout(model)
+    pairs = [
+        f"(s'={t}) & (o'={z})"
+        for t, z in zip(layout.pair_states.tolist(), layout.pair_observations.tolist(), strict=True)
+    ]
     for a, name in enumerate(actions):
-        updates = _updates(model, a)
-        ptr, cols, vals = updates.indptr.tolist(), updates.indices.tolist(), updates.data.tolist()
+        updates = successors(model, layout, a)  # columns: the (s', o) pairs of the layout
+        ptr = updates.indptr.tolist()
+        branch = [
+            f"{p!r} : {pairs[c]}"
+            for c, p in zip(updates.indices.tolist(), updates.data.tolist(), strict=True)
+        ]
         for s in range(n_s):
-            branches = " + ".join(
-                f"{positional(p)} : (s'={c // n_o}) & (o'={c % n_o})"
-                for c, p in zip(cols[ptr[s] : ptr[s + 1]], vals[ptr[s] : ptr[s + 1]], strict=True)
-            )
-            out.append(f"  [{name}] started & s={s} -> {branches};")
+            out.append(f"  [{name}] started & s={s} -> {' + '.join(branch[ptr[s] : ptr[s + 1]])};")
             if model.R[s, a] != 0:
                 rewards.append(f"  [{name}] started & s={s} : {positional(-model.R[s, a])};")
     out += ["endmodule", "", f'rewards "{REWARD_MODEL}"', *rewards, "endrewards", ""]
