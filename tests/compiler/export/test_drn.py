@@ -24,7 +24,22 @@ stormpy = pytest.importorskip("stormpy", reason="stormpy (Storm's Python API) is
 storm_pomdp = pytest.importorskip("stormpy.pomdp")
 storm_io = pytest.importorskip("stormpy.io")
 
-MODEL_FILES = scenario_files() + benchmark_files()
+#: the product grows with the (s', o) pairs times their successors; fourth.POMDP (6.8 M
+#: transitions, a 190 MB file) alone would take a minute here, so benchmarks/exports.py
+#: --validators covers it (it loads and passes make_canonic)
+TRANSITION_LIMIT = 3_000_000
+
+
+def product_transitions(model: Model) -> int:
+    layout = drn.product_layout(model)
+    return sum(drn.successors(model, layout, a).nnz for a in range(model.num_actions))
+
+
+MODEL_FILES = [
+    p
+    for p in scenario_files() + benchmark_files()
+    if not exportable(load(p)) or product_transitions(load(p)) <= TRANSITION_LIMIT
+]
 
 
 def build_storm(path):
