@@ -31,8 +31,11 @@ TRANSITION_LIMIT = 3_000_000
 
 
 def product_transitions(model: Model) -> int:
+    """Transitions of the DRN: every (s, .) state repeats row s of each action."""
     layout = drn.product_layout(model)
-    return sum(drn.successors(model, layout, a).nnz for a in range(model.num_actions))
+    copies = np.bincount(layout.model_state()[1:], minlength=model.num_states)
+    rows = [np.diff(drn.successors(model, layout, a).indptr) for a in range(model.num_actions)]
+    return int(sum(r @ copies for r in rows))
 
 
 MODEL_FILES = [
