@@ -301,6 +301,8 @@ def _entries(
     child = ["-"] if child_values is not None else []
     if table.nnz == 0:
         return
+    if child_values is not None:  # a marginal may exceed 1 by an ulp; the schema allows <= 1
+        table = table.minimum(1.0) if table.data.max() > 1.0 else table
     if table.shape[0] * table.shape[1] <= max(64, 4 * table.nnz):
         values = " ".join(shortest(x) for x in table.toarray().ravel().tolist())
         yield _entry([t or "-" for t in template] + child, values, tag)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from conftest import SHARED
 from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 from test_cassandra_roundtrip import models
 
 from compiler.export.pomdpx import read, write
@@ -146,3 +147,71 @@ def test_bundled_scenarios_round_trip_and_validate(path, tmp_path):
     again = read(tmp_path / "scenario.pomdpx")
     assert again.allclose(model)
     assert again.states == model.states and again.observations == model.observations
+
+
+@st.composite
+def product_models(draw):
+    """Random models whose T is a product of per-variable conditionals on random parents
+    (some of them identity), so that the writer's structure recovery is exercised."""
+    n_vars = draw(st.integers(2, 3))
+    sizes = [draw(st.integers(1, 3)) for _ in range(n_vars)]
+    n_a = draw(st.integers(1, 3))
+    seed = draw(st.integers(0, 2**32 - 1))
+    rng = np.random.default_rng(seed)
+    states = FactoredSpace(
+        Variable(f"v{i}", tuple(f"x{k}" for k in range(n)), observed=draw(st.booleans()))
+        for i, n in enumerate(sizes)
+    )
+    digits = states.decode(np.arange(states.size))
+
+    def conditional(parents, n_child):
+        shape = [sizes[p] for p in parents] + [n_child]
+        table = rng.random(shape) * (rng.random(shape) < 0.7) + 1e-3 * (rng.random(shape) < 0.2)
+        table[..., 0] += 0.1  # no empty row
+        return table / table.sum(axis=-1, keepdims=True)
+
+    T = []
+    for _ in range(n_a):
+        joint = np.ones((states.size, states.size))
+        for i, n in enumerate(sizes):
+            if draw(st.booleans()):  # the action leaves this variable alone
+                per_state = np.eye(n)[digits[:, i]]
+            else:
+                parents = sorted(draw(st.sets(st.integers(0, n_vars - 1))))
+                table = conditional(parents, n)
+                per_state = np.broadcast_to(
+                    table[tuple(digits[:, p] for p in parents)], (states.size, n)
+                )
+            joint *= per_state[:, digits[:, i]]
+        T.append(joint)
+    n_z = draw(st.integers(1, 3))
+    O = [conditional([i], n_z)[digits[:, i]] for i in [draw(st.integers(0, n_vars - 1))] * n_a]
+    R = np.round(rng.normal(size=(states.size, n_a)), 3) * (rng.random((states.size, n_a)) < 0.5)
+    b0 = np.ones(states.size)
+    for i, n in enumerate(sizes):
+        b0 *= conditional([], n)[digits[:, i]]
+    return Model(
+        states,
+        FactoredSpace.flat([f"a{k}" for k in range(n_a)], "action"),
+        FactoredSpace.flat([f"z{k}" for k in range(n_z)], "observation"),
+        T,
+        O,
+        R,
+        b0,
+        0.9,
+        name="product",
+    )
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(product_models())
+def test_random_product_models_are_written_factored_and_read_back(model):
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "product.pomdpx"
+        write(model, path)
+        text = path.read_text()
+        schema().validate(str(path))
+        again = read(path)
+    assert text.count("<StateVar ") == len(model.states.variables)
+    assert again.allclose(model)
+    assert again.states == model.states
