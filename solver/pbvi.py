@@ -22,7 +22,7 @@ import numpy as np
 from compiler.model import Model
 
 from .kernels import sparse_belief
-from .point_based import PointBasedRun, belief_matrix, point_backup
+from .point_based import PointBasedRun, SuccessorCache, belief_matrix
 from .policy import AlphaVectorPolicy
 from .progress import ProgressCallback
 
@@ -60,6 +60,7 @@ class PBVI(PointBasedRun):
         self.sweeps = backups_per_expansion
         self.max_beliefs = max_beliefs
         self.beliefs = [self.sm.b0.copy()]
+        self.cache = SuccessorCache(self.sm)  # beliefs are only appended: indices stay valid
 
     def sweep(self, deadline: float) -> bool:
         """Back up every belief once; False if the deadline cut the sweep short."""
@@ -71,7 +72,7 @@ class PBVI(PointBasedRun):
         for i, belief in enumerate(self.beliefs):
             if time.perf_counter() >= deadline:
                 return False
-            alpha, action, value = point_backup(self.sm, self.gamma, *sparse_belief(belief))
+            alpha, action, value = self.cache.backup(self.gamma, i, belief)
             self.backups += 1
             if value + 1e-12 < old_values[i]:
                 k = int(old_best[i])
@@ -117,7 +118,7 @@ class PBVI(PointBasedRun):
         self.beliefs.extend(added)
 
     def run(self, *, timeout: float, target_gap: float) -> AlphaVectorPolicy:
-        """Alternate sweeps and expansions until ``timeout`` (or the gap closes)."""
+        """Alternate sweeps and expansions until ``timeout``, the gap closes, or converged."""
         deadline = self.started + timeout
         self.record(len(self.beliefs))
         interrupted = False
@@ -130,15 +131,20 @@ class PBVI(PointBasedRun):
                 if time.perf_counter() < deadline:
                     before = len(self.beliefs)
                     self.expand()
-                    if len(self.beliefs) == before and self.sweeps_converged():
+                    tolerance = target_gap * (1.0 - self.sm.discount)
+                    if len(self.beliefs) == before and self.sweeps_converged(tolerance):
                         break
         except KeyboardInterrupt:
             interrupted = True
         return self.policy(len(self.beliefs), interrupted=interrupted)
 
-    def sweeps_converged(self) -> bool:
-        """True when one more sweep changes no belief's value (the set is final)."""
+    def sweeps_converged(self, tolerance: float) -> bool:
+        """True when one more sweep raises no belief's value by ``tolerance`` or more.
+
+        With ``tolerance = target_gap (1 - discount)`` the values over the (final) set are
+        within ``target_gap`` of the fixed point the sweeps converge to.
+        """
         matrix = belief_matrix(self.beliefs, self.sm.num_states)
         before = self.value_at(matrix)
         self.sweep(float("inf"))
-        return bool(np.max(self.value_at(matrix) - before) < 1e-9)
+        return bool(np.max(self.value_at(matrix) - before) < tolerance)

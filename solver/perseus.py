@@ -22,29 +22,32 @@ import numpy as np
 from compiler.model import Model
 
 from .kernels import sparse_belief
-from .point_based import PointBasedRun, belief_matrix, point_backup
+from .point_based import PointBasedRun, SuccessorCache, belief_matrix
 from .policy import AlphaVectorPolicy
 from .progress import ProgressCallback
 
-#: A stage "gains nothing" when it raises no belief's value by more than this...
-CONVERGED = 1e-9
-#: ...and the run stops after this many such stages in a row (each picks other beliefs).
+#: The run stops after this many stages in a row raise no belief's value by
+#: ``target_gap (1 - discount)`` (each stage picks other beliefs, so one is not enough).
 IDLE_STAGES = 10
+#: Belief collection stops after this many walks in a row found no new belief.
+IDLE_WALKS = 10
 
 
 def random_beliefs(run: PointBasedRun, count: int, horizon: int) -> list[np.ndarray]:
     """Up to ``count`` distinct beliefs from random-action walks of ``horizon`` steps from b0.
 
     The walk samples the observation from ``P(o | b, a)`` directly (no hidden state); it
-    stops after ``5 * count`` steps, so models with few reachable beliefs give a small set.
+    stops after ``5 * count`` steps, or once :data:`IDLE_WALKS` walks in a row found nothing
+    new, so models with few reachable beliefs give a small set quickly.
     """
     sm, rng = run.sm, run.rng
     beliefs = [sm.b0.copy()]
     seen = {np.round(sm.b0, 9).tobytes()}
     root = sparse_belief(sm.b0)
     idx, vals = root
+    last_new = 0
     for step in range(5 * count):
-        if len(beliefs) >= count:
+        if len(beliefs) >= count or step - last_new > IDLE_WALKS * horizon:
             break
         if step % horizon == 0:
             idx, vals = root
@@ -63,6 +66,7 @@ def random_beliefs(run: PointBasedRun, count: int, horizon: int) -> list[np.ndar
         if key not in seen:
             seen.add(key)
             beliefs.append(belief)
+            last_new = step
     return beliefs
 
 
@@ -94,7 +98,7 @@ class Perseus(PointBasedRun):
         super().__init__(model, seed=seed, progress=progress)
         self.beliefs = random_beliefs(self, num_beliefs, horizon)
         self.matrix = belief_matrix(self.beliefs, self.sm.num_states)
-        self.sparse = [sparse_belief(b) for b in self.beliefs]
+        self.cache = SuccessorCache(self.sm)
 
     def stage(self, deadline: float) -> float:
         """One Perseus stage; returns the largest value gain over the belief set."""
@@ -108,7 +112,7 @@ class Perseus(PointBasedRun):
         pending = np.arange(len(self.beliefs))
         while pending.size and time.perf_counter() < deadline:
             i = int(self.rng.choice(pending))
-            alpha, action, value = point_backup(self.sm, self.gamma, *self.sparse[i])
+            alpha, action, value = self.cache.backup(self.gamma, i, self.beliefs[i])
             self.backups += 1
             if value < old_values[i]:
                 alpha, action = old_vectors[:, old_best[i]].copy(), int(old_actions[old_best[i]])
@@ -130,11 +134,12 @@ class Perseus(PointBasedRun):
         self.record(len(self.beliefs))
         interrupted = False
         idle = 0
+        tolerance = target_gap * (1.0 - self.sm.discount)
         try:
             while time.perf_counter() < deadline and self.upper - self.lower() > target_gap:
                 gain = self.stage(deadline)
                 self.record(len(self.beliefs))
-                idle = idle + 1 if gain < CONVERGED else 0
+                idle = idle + 1 if gain < tolerance else 0
                 if idle >= IDLE_STAGES:
                     break
         except KeyboardInterrupt:

@@ -25,19 +25,25 @@ from compiler.model import Model
 
 from .alpha_set import AlphaSet
 from .bounds import blind_lower_bound, fast_informed_bound
-from .kernels import SolverModel
+from .kernels import SolverModel, Successors, sparse_belief
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
 
 
 def point_backup(
-    sm: SolverModel, gamma: AlphaSet, idx: np.ndarray, vals: np.ndarray
+    sm: SolverModel,
+    gamma: AlphaSet,
+    idx: np.ndarray,
+    vals: np.ndarray,
+    succ: Successors | None = None,
 ) -> tuple[np.ndarray, int, float]:
     """The Bellman backup of the alpha set at one sparse belief.
 
-    Returns the new alpha vector, its action and its value at the belief.
+    ``succ`` may pass the belief's successors when the caller keeps them. Returns the new
+    alpha vector, its action and its value at the belief.
     """
-    succ = sm.successors(idx, vals)
+    if succ is None:
+        succ = sm.successors(idx, vals)
     child_value, child_best = gamma.best(succ.support, succ.joint)
     q_lower = succ.rewards + sm.discount * np.bincount(
         succ.actions, child_value, minlength=sm.num_actions
@@ -53,6 +59,33 @@ def point_backup(
         int(best_here[0]),
     )
     return alpha, action, float(alpha[idx] @ vals)
+
+
+class SuccessorCache:
+    """Successors of a fixed belief list, kept while they fit a float budget.
+
+    Parameters
+    ----------
+    sm : SolverModel
+    budget : int
+        Floats of successor matrices kept (beyond that they are recomputed).
+    """
+
+    def __init__(self, sm: SolverModel, budget: int = 20_000_000):
+        self.sm = sm
+        self.budget = budget
+        self._kept: dict[int, Successors] = {}
+
+    def backup(self, gamma: AlphaSet, i: int, belief: np.ndarray) -> tuple[np.ndarray, int, float]:
+        """:func:`point_backup` at ``belief``, the ``i``-th of the list."""
+        idx, vals = sparse_belief(belief)
+        succ = self._kept.get(i)
+        if succ is None:
+            succ = self.sm.successors(idx, vals)
+            if succ.size <= self.budget:
+                self._kept[i] = succ
+                self.budget -= succ.size
+        return point_backup(self.sm, gamma, idx, vals, succ)
 
 
 def belief_matrix(beliefs: list[np.ndarray], num_states: int) -> sp.csr_matrix:
