@@ -31,7 +31,9 @@ declaration order, so flat state ``s`` is the pair ``(x(s), y(s))`` of its digit
 - At an initial belief spread over several ``x``, SARSOP reports
   ``sum_x P(x) max_{alpha in Gamma_x} alpha . b(y | x)``: the value when ``x`` is seen before
   the first action. The flat model does not see it for free, so that figure is kept apart as
-  ``info["momdp_value"]``; ``lower`` is the flat value, a bound that holds for the flat model.
+  ``info["momdp_value"]``; ``lower`` is a bound that holds for the flat model: the better of
+  the flat vectors' value at ``b0`` and one Bellman backup of them at ``b0``
+  (:func:`one_step_value`), after which ``x`` is known where it is observed.
 
 Examples
 --------
@@ -468,7 +470,35 @@ def read_policy(path: str | os.PathLike[str], model: Model | None = None) -> Alp
         policy.lower = policy.value(model.b0)
         if raw.num_obs > 1:
             policy.info["momdp_value"] = _momdp_value(raw, model)
+            # one backup at b0 sees the observed part after the first step, where the
+            # vectors are exact: a far tighter bound than the floor-filled vectors at b0
+            policy.lower = max(policy.lower, one_step_value(model, policy.vectors, model.b0))
     return policy
+
+
+def one_step_value(model: Model, vectors: np.ndarray, belief: np.ndarray) -> float:
+    """``max_a R(b, a) + discount * sum_o max_k alpha_k . (b T_a diag(O_a[:, o]))``.
+
+    One Bellman backup at ``belief`` of the value function ``max_k alpha_k . b``; a lower
+    bound when the vectors are one (a backup of a lower bound is a lower bound).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from solver.testing_models import tiger
+    >>> listen_forever = np.full((1, 2), -20.0)
+    >>> one_step_value(tiger(), listen_forever, np.array([0.5, 0.5]))
+    -20.0
+    """
+    best = -np.inf
+    for action in range(model.num_actions):
+        predicted = model.T[action].T @ belief
+        joint = model.O[action].multiply(predicted[:, None]).tocsc()  # P(s', o | b, a)
+        future = np.asarray((joint.T @ vectors.T).max(axis=1)).ravel()  # per observation
+        seen = np.asarray(joint.sum(axis=0)).ravel() > 0.0
+        value = float(belief @ model.R[:, action]) + model.discount * float(future[seen].sum())
+        best = max(best, value)
+    return best
 
 
 def _momdp_value(raw: _RawPolicy, model: Model) -> float:

@@ -2,8 +2,11 @@
 
 Each step of every episode samples the next state from ``T[a]`` and an observation from
 ``O[a]``, collects the discounted reward ``R(s, a)``, and lets the controller update: for a
-belief policy, a Bayes filter over the whole batch of beliefs at once (one sparse product per
-action taken). The result is the mean discounted return with the half-width of its 95%
+belief policy, a Bayes filter over the whole batch of beliefs at once (one matrix product per
+action taken). State variables marked fully observed (``Variable.observed``, POMDPX
+``fullyObs``) are seen exactly, at the start and after every step, as in SARSOP's MOMDP
+simulator: the controller hears their values with the observation, and beliefs are
+conditioned on them. The result is the mean discounted return with the half-width of its 95%
 confidence interval (Student's t).
 
 What decides the actions is a :class:`Controller`: it is reset for a batch of episodes,
@@ -35,6 +38,7 @@ import scipy.sparse as sp
 from compiler.model import Model
 
 from .policy import AlphaVectorPolicy, Policy
+from .policy_xml import MomdpLayout
 
 #: Beliefs held at once are capped at about this many numbers (episodes x states).
 BATCH_ENTRIES = 4_000_000
@@ -46,16 +50,24 @@ DENSE_STATES = 128
 class Controller(Protocol):
     """What the simulator drives: one decision per episode of a batch, per step."""
 
-    def reset(self, episodes: int) -> None:
-        """Start ``episodes`` new episodes from the model's initial belief."""
+    def reset(self, episodes: int, observed: np.ndarray) -> None:
+        """Start ``episodes`` new episodes from the model's initial belief.
+
+        ``observed`` is each episode's start value of the fully observed state variables
+        (their joint index, :class:`~solver.policy_xml.MomdpLayout` ``x``; all 0 without any).
+        """
         ...
 
     def act(self) -> np.ndarray:
         """The action index of every episode, shape ``(episodes,)``."""
         ...
 
-    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
-        """Advance every episode's internal state after ``actions`` produced ``observations``."""
+    def observe(self, actions: np.ndarray, observations: np.ndarray, observed: np.ndarray) -> None:
+        """Advance every episode after ``actions`` produced ``observations``.
+
+        ``observed`` is the new value of the fully observed state variables, as in
+        :meth:`reset`.
+        """
         ...
 
 
@@ -84,6 +96,9 @@ class BatchFilter:
     def __init__(self, model: Model, dense: bool | None = None):
         self.model = model
         self.dense = model.num_states <= DENSE_STATES if dense is None else dense
+        layout = MomdpLayout.of(model)
+        #: joint index of the fully observed variables of every state (None without any)
+        self.observed_part = None if layout.is_flat else layout.x
         if self.dense:
             self.transitions: list[Any] = [t.toarray() for t in model.T]
             self.likelihoods: list[Any] = [o.T.toarray() for o in model.O]
@@ -97,6 +112,39 @@ class BatchFilter:
         if self.dense:
             return np.tile(self.model.b0, (episodes, 1))
         return sp.csr_matrix(self.model.b0[None, :])[np.zeros(episodes, dtype=np.int64)]
+
+    def condition(self, beliefs: Any, observed: np.ndarray) -> Any:
+        """Keep only the states whose fully observed variables have the ``observed`` values.
+
+        Without observed variables (or where nothing would remain) a belief is unchanged.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> from solver.testing_models import tiger
+        >>> BatchFilter(tiger()).condition(np.full((1, 2), 0.5), np.array([0])).tolist()
+        [[0.5, 0.5]]
+        """
+        if self.observed_part is None:
+            return beliefs
+        observed = np.asarray(observed, dtype=np.int64)
+        if sp.issparse(beliefs):
+            kept = beliefs.tocsr(copy=True)
+            row_of_entry = np.repeat(np.arange(kept.shape[0]), np.diff(kept.indptr))
+            matches = self.observed_part[kept.indices] == observed[row_of_entry]
+            kept.data = kept.data * matches
+            totals = np.asarray(kept.sum(axis=1)).ravel()
+            empty = totals <= 0.0
+            kept = sp.diags(np.where(empty, 0.0, 1.0 / np.where(empty, 1.0, totals))) @ kept
+            if empty.any():  # nothing left: the belief was wrong about x; keep it
+                kept = kept + sp.diags(empty.astype(float)) @ beliefs
+            kept.eliminate_zeros()
+            return kept.tocsr()
+        kept = beliefs * (self.observed_part[None, :] == observed[:, None])
+        totals = kept.sum(axis=1, keepdims=True)
+        empty = totals[:, 0] <= 0.0
+        kept[empty] = beliefs[empty]
+        return kept / kept.sum(axis=1, keepdims=True)
 
     def update(self, beliefs: Any, actions: Any, observations: Any) -> Any:
         """Posterior beliefs, shape ``(E, |S|)``: a dense array or CSR, as :meth:`initial`.
@@ -163,9 +211,9 @@ class BeliefController:
         self.filter = BatchFilter(model)
         self.beliefs: Any = self.filter.initial(0)
 
-    def reset(self, episodes: int) -> None:
-        """Every episode starts at ``b0``."""
-        self.beliefs = self.filter.initial(episodes)
+    def reset(self, episodes: int, observed: np.ndarray) -> None:
+        """Every episode starts at ``b0``, conditioned on what is observed of the start."""
+        self.beliefs = self.filter.condition(self.filter.initial(episodes), observed)
 
     def act(self) -> np.ndarray:
         """Best action of every belief."""
@@ -175,9 +223,10 @@ class BeliefController:
         dense = self.beliefs.toarray() if sp.issparse(self.beliefs) else self.beliefs
         return np.array([self.policy.action(b) for b in dense], dtype=np.int64)
 
-    def observe(self, actions: np.ndarray, observations: np.ndarray) -> None:
-        """Filter every belief."""
-        self.beliefs = self.filter.update(self.beliefs, actions, observations)
+    def observe(self, actions: np.ndarray, observations: np.ndarray, observed: np.ndarray) -> None:
+        """Filter every belief with the observation and the observed state variables."""
+        updated = self.filter.update(self.beliefs, actions, observations)
+        self.beliefs = self.filter.condition(updated, observed)
 
 
 def sample_rows(matrix: sp.csr_matrix, rows: np.ndarray, rng: np.random.Generator) -> np.ndarray:
@@ -372,11 +421,12 @@ def simulate(
     start_sampler = RowSampler(sp.csr_matrix(model.b0[None, :]))
     transitions = [RowSampler(t) for t in model.T]
     emissions = [RowSampler(o) for o in model.O]
+    observed_part = MomdpLayout.of(model).x  # all zeros without fully observed variables
     returns = np.zeros(episodes)
     for start in range(0, episodes, batch):
         count = min(batch, episodes - start)
         states = start_sampler.sample(np.zeros(count, dtype=np.int64), rng)
-        controller.reset(count)
+        controller.reset(count, observed_part[states])
         weight = 1.0
         total = np.zeros(count)
         for _ in range(steps):
@@ -388,7 +438,7 @@ def simulate(
                 rows = np.flatnonzero(actions == action)
                 next_states[rows] = transitions[action].sample(states[rows], rng)
                 observations[rows] = emissions[action].sample(next_states[rows], rng)
-            controller.observe(actions, observations)
+            controller.observe(actions, observations, observed_part[next_states])
             states = next_states
             weight *= model.discount
         returns[start : start + count] = total

@@ -80,7 +80,7 @@ def test_any_policy_gives_the_vectorised_results(exact_tiger):
 class _ListenTwiceThenOpen:
     """A three-node controller: listen, listen, then open the door opposite the majority."""
 
-    def reset(self, episodes):
+    def reset(self, episodes, observed):
         self.node = np.zeros(episodes, dtype=np.int64)
         self.heard_left = np.zeros(episodes, dtype=np.int64)
 
@@ -88,7 +88,7 @@ class _ListenTwiceThenOpen:
         opened = np.where(self.heard_left >= 1, 2, 1)  # heard left at least once: open right
         return np.where(self.node < 2, 0, opened)
 
-    def observe(self, actions, observations):
+    def observe(self, actions, observations, observed):
         listened = actions == 0
         self.heard_left += listened & (observations == 0)
         self.node = np.where(listened, self.node + 1, 0)
@@ -156,3 +156,35 @@ def test_bad_arguments():
         simulate(tiger(discount=1.0), policy, episodes=1)
     single = simulate(tiger(discount=1.0), policy, episodes=1, horizon=3)
     assert single.mean == -3.0 and single.ci95 == float("inf")
+
+
+class _Recorder(_ByBelief):
+    def __init__(self, inner):
+        super().__init__(inner)
+        self.beliefs = []
+
+    def action(self, belief):
+        self.beliefs.append(np.array(belief))
+        return super().action(belief)
+
+
+@pytest.mark.parametrize("dense", [True, False])
+def test_fully_observed_variables_condition_the_beliefs(dense):
+    from tests.solver.test_policy_xml import valve2
+
+    model = valve2()
+    model.b0 = np.array([0.4, 0.1, 0.4, 0.1])  # the power is unknown to the model's b0 ...
+    conditioned = BatchFilter(model, dense=dense).condition(
+        np.tile(model.b0, (2, 1)), np.array([0, 1])
+    )
+    conditioned = conditioned.toarray() if hasattr(conditioned, "toarray") else conditioned
+    np.testing.assert_allclose(conditioned, [[0.8, 0.2, 0, 0], [0, 0, 0.8, 0.2]])
+    # ... but seen at the start and after every step, so no belief the policy is asked
+    # about mixes the two power values
+    recorder = _Recorder(AlphaVectorPolicy(np.array([[0.0, 0.0, 1.0, 1.0]]), [2]))
+    simulate(model, recorder, episodes=40, horizon=6, seed=0)
+    assert len(recorder.beliefs) == 240
+    for belief in recorder.beliefs:
+        assert belief[:2].sum() in (0.0, pytest.approx(1.0))
+    # toggling flips the power every step: both values are seen
+    assert {round(b[:2].sum()) for b in recorder.beliefs} == {0, 1}
