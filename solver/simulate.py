@@ -347,6 +347,29 @@ class SimulationResult:
         }
 
 
+def initial_value(model: Model, policy: Policy) -> float:
+    """The policy's own value estimate at ``b0``, with observed variables seen at the start.
+
+    ``sum_x P(x) * policy.value(b0 | x)`` over the values ``x`` of the fully observed state
+    variables (just ``policy.value(b0)`` without any): what :func:`simulate` estimates.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from solver.testing_models import tiger
+    >>> from solver.policy import AlphaVectorPolicy
+    >>> initial_value(tiger(), AlphaVectorPolicy(np.array([[19.3711, 19.3711]]), [0]))
+    19.3711
+    """
+    part = MomdpLayout.of(model).x
+    total = 0.0
+    for x in np.unique(part[model.b0 > 0]):
+        mass = np.where(part == x, model.b0, 0.0)
+        weight = float(mass.sum())
+        total += weight * policy.value(mass / weight)
+    return total
+
+
 def default_horizon(model: Model, tail: float = 1e-3) -> int:
     """Steps after which the discounted tail ``discount^H max|R| / (1 - discount)`` < ``tail``.
 

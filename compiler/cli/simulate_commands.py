@@ -67,7 +67,7 @@ def _finite(value: float) -> float | None:
 def run_simulate(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc simulate``."""
     from solver.policy_io import load_policy
-    from solver.simulate import simulate
+    from solver.simulate import initial_value, simulate
 
     from ..io import load_model
 
@@ -80,6 +80,7 @@ def run_simulate(args: argparse.Namespace) -> int:
             "give --horizon H",
         )
     result = simulate(model, policy, episodes=args.episodes, horizon=args.horizon, seed=args.seed)
+    own_value = initial_value(model, policy)
     if args.json:
         report = result.as_dict()
         report.update(
@@ -87,13 +88,13 @@ def run_simulate(args: argparse.Namespace) -> int:
             truncation=_finite(result.truncation),
             model=str(args.model),
             policy=str(args.policy),
-            policy_value=_finite(policy.value(model.b0)),
+            policy_value=_finite(own_value),
         )
         print(json.dumps(report))
     else:
         print(
             f"{model.name}: mean discounted return {result.mean:.6g} ± {result.ci95:.3g} "
             f"(95% CI) over {result.episodes} episodes of {result.horizon} steps, "
-            f"seed {result.seed}; the policy's own value at b0 is {policy.value(model.b0):.6g}"
+            f"seed {result.seed}; the policy's own value at b0 is {own_value:.6g}"
         )
     return 0

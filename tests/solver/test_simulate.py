@@ -188,3 +188,17 @@ def test_fully_observed_variables_condition_the_beliefs(dense):
         assert belief[:2].sum() in (0.0, pytest.approx(1.0))
     # toggling flips the power every step: both values are seen
     assert {round(b[:2].sum()) for b in recorder.beliefs} == {0, 1}
+
+
+def test_initial_value_sees_the_observed_variables_first():
+    from solver.policy_xml import read_policy
+    from solver.simulate import initial_value
+    from tests.solver.test_policy_xml import DATA, valve2
+
+    model = valve2()
+    model.b0 = np.array([0.5, 0.0, 0.25, 0.25])
+    policy = read_policy(DATA / "valve2_momdp.policy", model)
+    assert initial_value(model, policy) == pytest.approx(policy.info["momdp_value"])
+    assert initial_value(tiger(), policy_for_tiger := AlphaVectorPolicy(np.eye(2), [0, 1])) == (
+        policy_for_tiger.value(tiger().b0)
+    )
