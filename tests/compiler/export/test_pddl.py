@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from compiler.errors import PomdpcWarning, ValidationError
 from compiler.export import pddl as export
 from compiler.model import Model
+from compiler.space import FactoredSpace
 from tests.compiler.export.export_cases import (
     benchmark_files,
     exportable,
@@ -175,3 +176,56 @@ def test_subunit_probabilities_never_sum_above_one(weights):
     nudged = export._subunit(probs)
     assert sum(nudged) <= 1.0 and float(np.sum(nudged)) <= 1.0
     assert np.allclose(nudged, probs, rtol=0, atol=1e-12)
+
+
+def optimal_plan(paths: dict[str, Path]) -> list[tuple[str, tuple[str, ...]]]:
+    """Fast Downward's optimal plan for the classical files, as (action, parameters)."""
+    pytest.importorskip("up_fast_downward", reason="up-fast-downward is not installed")
+    from unified_planning.io import PDDLReader
+    from unified_planning.shortcuts import OneshotPlanner, get_environment
+
+    get_environment().credits_stream = None
+    problem = PDDLReader().parse_problem(str(paths["domain"]), str(paths["problem"]))
+    with OneshotPlanner(name="fast-downward-opt") as planner:
+        plan = planner.solve(problem).plan
+    return [(a.action.name, tuple(str(p) for p in a.actual_parameters)) for a in plan.actions]
+
+
+#: unified-planning cannot classify static cost functions for Fast Downward and warns, yet
+#: Fast Downward reads them as action costs (the plans below depend on them)
+static_costs = pytest.mark.filterwarnings("ignore:We cannot establish whether Fast Downward")
+
+
+@static_costs
+def test_fast_downward_finds_the_optimal_plan_of_the_abstraction(tmp_path):
+    """From (power off, leaking) the cheapest way to (power on, ok) is repair then toggle:
+    cost 15 + 0 (toggling first costs 10 and leaves repair impossible with power on)."""
+    model = dataclasses.replace(valve2(), b0=np.array([0.0, 1.0, 0.0, 0.0]))
+    for determinisation in ("all-outcomes", "most-likely"):
+        paths = write(model, tmp_path, determinisation=determinisation)
+        assert optimal_plan(paths) == [
+            ("repair", ("off", "leaking", "off", "ok")),
+            ("toggle", ("off", "ok", "on", "ok")),
+        ]
+
+
+@static_costs
+def test_fast_downward_pays_the_exported_costs(tmp_path):
+    """Two cheap steps (cost 1 each) beat one expensive jump (cost 5): only true costs make
+    an optimal planner take the longer plan."""
+    step = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
+    jump = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
+    model = Model(
+        FactoredSpace.flat(["start", "middle", "end"]),
+        FactoredSpace.flat(["step", "jump"], "action"),
+        FactoredSpace.flat(["nothing"], "observation"),
+        [step, jump],
+        [np.ones((3, 1))] * 2,
+        np.array([[-1.0, -5.0], [-1.0, 0.0], [0.0, 0.0]]),
+        [1.0, 0.0, 0.0],
+        0.95,
+        labels={"goal": [False, False, True]},
+        name="detour",
+    )
+    plan = optimal_plan(write(model, tmp_path))
+    assert [action for action, _ in plan] == ["step", "step"]
