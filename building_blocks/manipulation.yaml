@@ -13,6 +13,7 @@ Fetch0:
 
 Deliver0:
   class: Deliver
+  comment: The guest follows the cup to the table, leaving the robot's guest area.
   source: "assumption: +60 for a correct delivery, -40 for a wrong one: the primary mission goal dominates the interaction costs (seed 002 IV.E)"
   parameters:
     action: deliver_left
@@ -20,6 +21,7 @@ Deliver0:
     wrong: [DestRight]
     reward: 60.0
     penalty: 40.0
+    afterwards: {dialog: NoDialog, activity: Absent}
     cost: 1.0
 
 Deliver1:

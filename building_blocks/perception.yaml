@@ -2,8 +2,11 @@
 
 Localisation0:
   class: Localisation
-  source: "assumption: laser localisation reports the true region 95% of the time"
-  parameters: {accuracy: 0.95}
+  comment: >-
+    Region-level laser localisation is reliable; the uncertainty of navigation lies in the
+    outcome of drives (glitches, failed grasps), which T models.
+  source: "assumption: the laser reports the true region (regions are rooms and spots, metres apart)"
+  parameters: {accuracy: 1.0}
 
 SpeechRecognition0:
   class: SpeechRecognition

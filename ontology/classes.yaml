@@ -202,7 +202,12 @@ Deliver:
       table: T
       actions: $action
       rows: {dialog: [$goal, $wrong]}
-      params: {effect: {$target.variable: $target.value, dialog: $afterwards.dialog}}
+      params: {effect: {$target.variable: $target.value}}
+    - function: effect
+      table: T
+      actions: $action
+      rows: {dialog: [$goal, $wrong]}
+      params: {effect: $afterwards, probability: 1.0}
     - {function: add, table: R, actions: $action, rows: {dialog: $goal}, params: {value: $reward}}
     - {function: add, table: R, actions: $action, rows: {dialog: $wrong}, params: {value: -$penalty}}
 

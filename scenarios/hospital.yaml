@@ -61,7 +61,12 @@ rules:
       parameters: {action: fetch_medication, condition: {dialog: [DestRoom12, DestRoom20]}}
     DeliverRoom12:
       inherits: Deliver0
-      parameters: {action: deliver_room12, goal: DestRoom12, wrong: [DestRoom20], penalty: 100.0}
+      parameters:
+        action: deliver_room12
+        goal: DestRoom12
+        wrong: [DestRoom20]
+        penalty: 100.0
+        afterwards: {dialog: NoDialog}   # the nurse stays at the station
     DeliverRoom20:
       inherits: DeliverRoom12
       parameters: {action: deliver_room20, goal: DestRoom20, wrong: [DestRoom12]}

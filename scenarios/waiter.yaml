@@ -6,14 +6,15 @@
 # with a cost), delivers the cup and returns to wait. It watches whether the person faces it.
 #
 # 8 navigation x 5 spoken-dialog x 5 human-activity states = 200 states, 11 actions
-# (including an explicit idle), observations mirroring the states per modality.
+# (including an explicit idle), observations mirroring the states per modality. The discount
+# 0.9 keeps the horizon to a few serving cycles, which the point-based solvers need.
 # No matrix is written here: every number comes from an instance in building_blocks/*.yaml
 # (see `pomdpc ontology show INSTANCE`), every op from a class rule in ontology/classes.yaml.
 #
 # Rule positions: [block, location, object, peer, condition, target]; "*" = not given.
 name: waiter
 description: Waiter duties with speech, gestures, navigation and delivery (seed 002 V).
-discount: 0.95
+discount: 0.9
 
 variables:
   navigation: [Base, LabRegA, LabRegB, LabRegC, Kitchen, Corridor, TableLeft, TableRight]
@@ -53,10 +54,11 @@ rules:
   # -- what people do meanwhile, superimposed on every action --
   - [Arrival0]
   - [Attention0]
-  - [Interruption0]            # a second person distracts the first one
-  - [Pointing0]
   - [Leaving0]
   - [Leaving1]                 # more people leave while the robot fetches
+  # The knowledge base also has [Interruption0] (a second person distracts the first one)
+  # and [Pointing0] (a pointing arm is lowered again); adding them composes by the same
+  # rule, but makes the model markedly slower to solve to a tight bound.
 
   # -- perception: one metric per modality, combined into the product observation model --
   - [Localisation0]

@@ -52,7 +52,7 @@ def test_waiter_greeting_is_explained_by_rule_instance_and_ancestor(waiter):
     assert origin["parameters"]["successProbability"]["from"] == "Introduction0"
     assert origin["parameters"]["peer.engagement"]["overrides"] == ["Operator0"]
     assert origin["rule"]["where"].startswith(f"{WAITER}:")
-    assert [s.op.origin["block"] for s in steps[1:]] == ["Interruption0", "Leaving0"]
+    assert [s.op.origin["block"] for s in steps[1:]] == ["Leaving0"]  # people may leave
 
 
 def test_waiter_speech_observations_confuse_the_destinations(waiter):
