@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from compiler.errors import PomdpcWarning, ValidationError
@@ -170,6 +170,7 @@ def test_ppddl_probabilities_match_the_model(tmp_path):
     assert re.findall(r"(?:probabilistic|\)\)) ([\d.]+) \(and", toggle) == ["0.9", "0.1"]
 
 
+@settings(deadline=None)  # timing-free: the machine may be busy
 @given(st.lists(st.floats(1e-9, 1.0), min_size=1, max_size=12))
 def test_subunit_probabilities_never_sum_above_one(weights):
     probs = (np.array(weights) / np.sum(weights)).tolist()

@@ -44,6 +44,7 @@ def test_products_of_marginals_factor(value_sizes, seed):
         assert np.allclose(margs[i].sum(axis=1), 1.0)
 
 
+@settings(deadline=None)  # timing-free: the machine may be busy
 @given(st.integers(2, 4), st.integers(2, 4), st.floats(0.05, 0.95))
 def test_correlated_rows_do_not_factor(k1, k2, p):
     space = FactoredSpace(
@@ -71,6 +72,7 @@ def test_independent_axes_are_dropped_and_dependent_ones_kept(axis_sizes, seed):
 names = st.lists(st.text(min_size=0, max_size=12), min_size=1, max_size=20)
 
 
+@settings(deadline=None)  # timing-free: the machine may be busy
 @given(names)
 def test_rddl_names_are_legal_and_distinct(raw):
     out = RDDL_NAMES.unique(raw)
@@ -78,6 +80,7 @@ def test_rddl_names_are_legal_and_distinct(raw):
     assert all(re.fullmatch(r"[A-Za-z]([A-Za-z0-9_]*[A-Za-z0-9])?", n) for n in out)
 
 
+@settings(deadline=None)  # timing-free: the machine may be busy
 @given(names)
 def test_pddl_names_are_legal_and_distinct_ignoring_case(raw):
     out = PDDL_NAMES.unique(raw)
@@ -86,6 +89,7 @@ def test_pddl_names_are_legal_and_distinct_ignoring_case(raw):
     assert not set(out) & PDDL_NAMES.reserved
 
 
+@settings(deadline=None)  # timing-free: the machine may be busy
 @given(names)
 def test_drn_names_have_no_spaces_and_are_distinct(raw):
     out = DRN_NAMES.unique(raw, {"init"})
@@ -93,6 +97,7 @@ def test_drn_names_have_no_spaces_and_are_distinct(raw):
     assert all(re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", n) for n in out)
 
 
+@settings(deadline=None)  # timing-free: the machine may be busy
 @given(st.floats(allow_nan=False, allow_infinity=False, min_value=-1e12, max_value=1e12))
 def test_positional_numbers_round_trip_without_exponents(x):
     text = positional(x)
