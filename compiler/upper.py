@@ -23,8 +23,8 @@ come last (they write only ``O``).
 ``Op.origin`` (JSON-ready, shown by ``pomdpc explain``)::
 
     {"tier": "upper",
-     "rule": {"index": 1, "text": "[Introduction0, LabRegC, *, UnknownOperator0]",
-              "where": "scenarios/waiter.yaml:60:5"},
+     "rule": {"index": 2, "text": "[Introduction0, LabRegC, *, UnknownOperator0]",
+              "where": "scenarios/waiter.yaml:42:5"},
      "block": "Introduction0", "class": "Introduction",
      "template": {"class": "Dialog", "index": 0, "each": null},
      "arguments": {"location": "LabRegC", "peer": "UnknownOperator0"},
