@@ -15,7 +15,7 @@ from compiler.errors import ModelFileError
 from compiler.model import Model
 from compiler.space import FactoredSpace, Variable
 from solver.policy import AlphaVectorPolicy
-from solver.policy_xml import MomdpLayout, read_policy, write_policy
+from solver.policy_xml import MomdpLayout, one_step_value, read_policy, write_policy
 from solver.testing_models import tiger
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "policies"
@@ -112,9 +112,14 @@ def test_momdp_layout_maps_observed_and_hidden_parts():
     assert policy.actions.tolist() == [1, 2, 0]
     on_ok = np.array([0.0, 0.0, 1.0, 0.0])
     assert policy.action(on_ok) == 2 and policy.value(on_ok) == -21.5
-    # b0 lies on power=on: SARSOP's value and the flat value agree
-    assert policy.lower == pytest.approx(max(0.8 * -21.5 + 0.2 * -32.25, -26.0))
-    assert policy.info["momdp_value"] == pytest.approx(policy.lower)
+    # b0 lies on power=on: SARSOP's value and the flat value agree; one backup at b0
+    # (a valid lower bound too) may only improve on them
+    flat_value = max(0.8 * -21.5 + 0.2 * -32.25, -26.0)
+    assert policy.info["momdp_value"] == pytest.approx(flat_value)
+    assert policy.lower == pytest.approx(
+        max(flat_value, one_step_value(model, policy.vectors, model.b0))
+    )
+    assert policy.lower >= flat_value
 
 
 def test_momdp_value_of_a_spread_initial_belief_is_kept_apart():
@@ -244,3 +249,12 @@ def test_pomdp_py_reads_what_we_write(tmp_path):
     assert [(list(v), a) for v, a in theirs.alphas] == [
         (row.tolist(), names[a]) for row, a in zip(policy.vectors, policy.actions, strict=True)
     ]
+
+
+def test_one_step_value_is_one_exact_backup():
+    from solver.exact import exact_value_iteration
+
+    model = tiger()
+    two, three = (exact_value_iteration(model, horizon=h) for h in (2, 3))
+    for belief in np.random.default_rng(0).dirichlet([1.0, 1.0], size=10):
+        assert one_step_value(model, two.vectors, belief) == pytest.approx(three.value(belief))
