@@ -193,9 +193,8 @@ def _corner_seeds(vectors: np.ndarray) -> list[int]:
 
 
 def _lark_filter(vectors: np.ndarray, tolerance: float) -> list[int]:
-    remaining = [i for i in range(vectors.shape[0])]
     kept = _corner_seeds(vectors)
-    remaining = [i for i in remaining if i not in set(kept)]
+    remaining = sorted(set(range(vectors.shape[0])) - set(kept))
     while remaining:
         margin, belief = witness_lp(vectors[remaining[0]], vectors[kept])
         if margin <= tolerance:
@@ -251,8 +250,15 @@ def prune(vectors: np.ndarray, tolerance: float = 1e-9, method: PruneMethod = "a
     if vectors.shape[0] <= 1:
         return np.arange(vectors.shape[0])
     if method == "vertices" or (method == "auto" and vectors.shape[1] <= VERTEX_METHOD_MAX_STATES):
-        # one product per round tests every candidate; a pointwise pass (K^2) would cost more
-        return np.sort(np.array(_vertex_filter(vectors, tolerance), dtype=np.int64))
+        from scipy.spatial import QhullError
+
+        try:
+            # one product per round tests every candidate; a pointwise pass (K^2) costs more
+            return np.sort(np.array(_vertex_filter(vectors, tolerance), dtype=np.int64))
+        except QhullError:
+            if method == "vertices":
+                raise
+            # a degenerate envelope Qhull cannot handle: the LP filter is slower, not weaker
     candidates = pointwise_undominated(vectors)
     if candidates.size == 1:
         return candidates

@@ -75,3 +75,19 @@ def test_sup_distance_methods_agree_and_bound_sampled_gaps(first, second):
     exact = sup_distance(first, second, method="vertices")
     assert exact >= sampled - 1e-9
     assert exact == pytest.approx(sup_distance(first, second, method="lp"), abs=1e-6)
+
+
+def test_falls_back_to_the_lp_filter_when_qhull_fails(monkeypatch):
+    from scipy.spatial import QhullError
+
+    import solver.envelope as envelope
+
+    def refuse(vectors):
+        raise QhullError("QH6154 initial simplex is flat")
+
+    vectors = np.random.default_rng(3).normal(size=(30, 3))
+    expected = prune(vectors, method="lp")
+    monkeypatch.setattr(envelope, "envelope_vertices", refuse)
+    assert prune(vectors).tolist() == expected.tolist()
+    with pytest.raises(QhullError):
+        prune(vectors, method="vertices")
