@@ -9,6 +9,7 @@ import pytest
 
 from solver.exact import ExactSolverLimit, backup, exact_value_iteration
 from solver.testing_models import TIGER_VALUE, random_model, tiger
+from tests.conftest import BENCHMARK_MODELS, needs_shared
 
 
 def test_tiger_horizon_one_is_the_immediate_reward():
@@ -98,3 +99,32 @@ def test_undiscounted_infinite_horizon_is_refused():
     assert exact_value_iteration(tiger(discount=1.0), horizon=2).value(np.array([0.5, 0.5])) == (
         pytest.approx(-2.0)
     )
+
+
+def _sarsop_reference(model_file: str) -> tuple[float, float]:
+    """SARSOP's (LB, UB) at b0 for a model, from ../shared/benchmarks/REFERENCE.md."""
+    table = (BENCHMARK_MODELS.parent / "REFERENCE.md").read_text()
+    for line in table.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if cells and cells[0] == model_file and cells[1] == "solved":
+            return float(cells[4]), float(cells[5])
+    raise LookupError(model_file)
+
+
+@needs_shared
+@pytest.mark.parametrize("model_file", ["1d.POMDP", "three_state.pomdp", "term3.pomdp"])
+def test_brackets_sarsop_on_tiny_benchmarks(model_file):
+    import warnings
+
+    from compiler.io import load_model
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        model = load_model(BENCHMARK_MODELS / model_file)
+    policy = exact_value_iteration(model, epsilon=1e-3)
+    sarsop_lower, sarsop_upper = _sarsop_reference(model_file)
+    slack = 1e-5 * max(1.0, abs(sarsop_lower))  # SARSOP prints 6 significant digits
+    # both pairs bound the same optimal value, so they must overlap
+    assert sarsop_lower <= policy.upper + slack
+    assert policy.lower <= sarsop_upper + slack
+    assert policy.upper - policy.lower <= 2e-3
