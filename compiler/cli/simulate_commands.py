@@ -41,7 +41,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="estimate a policy's discounted return by Monte Carlo simulation",
         description="Run POLICY (.npz ours, .policy SARSOP XML) on MODEL (.pomdp, .pomdpx, "
         ".npz or a scenario .yaml) from its initial belief, and print the mean discounted "
-        "return with the half-width of its 95%% confidence interval.",
+        "return with the half-width of its 95% confidence interval.",
     )
     parser.add_argument("model", metavar="MODEL", help="model file")
     parser.add_argument("policy", metavar="POLICY", help="policy file (.npz or .policy)")

@@ -129,3 +129,10 @@ def test_the_sarsop_fixture_layout_runs(tmp_path, capsys):
     fixture = Path(__file__).resolve().parents[1] / "data" / "policies" / "valve.policy"
     assert main(["simulate", str(model), str(fixture), "--episodes", "20", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["episodes"] == 20
+
+
+def test_help_names_the_outputs(capsys):
+    with pytest.raises(SystemExit):
+        main(["simulate", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "half-width of its 95% confidence interval" in text and "--episodes N" in text
