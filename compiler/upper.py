@@ -60,7 +60,7 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -70,7 +70,7 @@ from .errors import OntologyError, ScenarioError, did_you_mean
 from .lower import Op
 from .similarity import MetricError, metric_from_spec
 from .space import WILDCARD, FactoredSpace, PatternError
-from .upper_rules import ROLE_CLASSES, Rule, RulesSection, parse_rules, rule_error
+from .upper_rules import ROLE_CLASSES, ROLES, Rule, RulesSection, parse_rules, rule_error
 from .upper_template import Environment, TemplateError, Value
 from .yaml_lines import YamlNode
 
@@ -170,10 +170,9 @@ def expand(rules: Sequence[Rule], kb: Any, spaces: Any, data_dir: Path | None = 
         from building_blocks import BLOCKS_DIR
 
         data_dir = BLOCKS_DIR
+    context = _Context(kb, spaces, data_dir, _knowledge_base_actions(kb))
     ops: list[Op] = []
     perceptions: list[_Perception] = []
-    written_once: set[str] = set()
-    kb_actions = _knowledge_base_actions(kb)
     for rule in rules:
         block = _resolve(kb, rule, "block", rule.block)
         arguments = {
@@ -184,59 +183,78 @@ def expand(rules: Sequence[Rule], kb: Any, spaces: Any, data_dir: Path | None = 
         base = _environment(kb, block, arguments)
         for declaring, index, template in _templates(kb, block.cls):
             for each_key, env in _expansions(template, base, rule, block):
-                if "if" in template and not _evaluate(env, template["if"], rule, block):
-                    continue
-                scope = template.get("scope", "rule")
-                fields = {
-                    k: _evaluate(env, template.get(k, d), rule, block)
-                    for k, d in (
-                        ("actions", WILDCARD),
-                        ("rows", WILDCARD),
-                        ("cols", WILDCARD),
-                        ("params", {}),
-                    )
-                }
-                fields["actions"] = _scenario_actions(
-                    fields["actions"], spaces.actions, kb_actions, rule, block
+                made = _instantiate(
+                    context, rule, block, arguments, (declaring, index, each_key), template, env
                 )
-                if not fields["actions"]:
-                    continue  # a list of actions none of which this scenario has
-                origin = _origin(rule, block, declaring, index, each_key, arguments, env)
-                if scope == "action":
-                    key = json.dumps([block.name, declaring, index, each_key, fields], default=str)
-                    if key in written_once:
-                        continue
-                    written_once.add(key)
-                    rows = _pattern(fields["rows"])
-                else:
-                    rows = _restrict(fields["rows"], rule, arguments, spaces.states)
-                if template["function"] == "similarity":
-                    perceptions.append(
-                        _perception(rule, block, fields, arguments, spaces, data_dir, origin)
-                    )
-                    continue
-                ops.append(
-                    Op(
-                        function=template["function"],
-                        table=template["table"],
-                        actions=_action_pattern(fields["actions"], spaces.actions),
-                        rows=rows,
-                        cols=_pattern(fields["cols"]),
-                        params=fields["params"],
-                        source=rule.location,
-                        origin=origin,
-                    )
-                )
+                if isinstance(made, Op):
+                    ops.append(made)
+                elif made is not None:
+                    perceptions.append(made)
     return ops + _combine_perception(perceptions, spaces)
+
+
+@dataclass
+class _Context:
+    """What every template instantiation of one expansion needs."""
+
+    kb: Any
+    spaces: Any
+    data_dir: Path
+    kb_actions: set[str]
+    written_once: set[str] = field(default_factory=set)
+
+
+def _instantiate(
+    context: _Context,
+    rule: Rule,
+    block: Any,
+    arguments: Mapping[str, Any],
+    where: tuple[str, int, str | None],
+    template: Mapping[str, Any],
+    env: Environment,
+) -> Op | _Perception | None:
+    """One template of ``block`` under ``rule``: an Op, a perception metric, or nothing."""
+    if "if" in template and not _evaluate(env, template["if"], rule, block):
+        return None
+    defaults = (("actions", WILDCARD), ("rows", WILDCARD), ("cols", WILDCARD), ("params", {}))
+    fields = {k: _evaluate(env, template.get(k, d), rule, block) for k, d in defaults}
+    spaces = context.spaces
+    fields["actions"] = _scenario_actions(
+        fields["actions"], spaces.actions, context.kb_actions, rule, block
+    )
+    if not fields["actions"]:
+        return None  # a list of actions none of which this scenario has
+    origin = _origin(rule, block, *where, arguments, env)
+    if template.get("scope", "rule") == "action":
+        key = json.dumps([block.name, *where, fields], default=str)
+        if key in context.written_once:
+            return None
+        context.written_once.add(key)
+        rows = _pattern(fields["rows"])
+    else:
+        rows = _restrict(fields["rows"], rule, arguments, spaces.states)
+    if template["function"] == "similarity":
+        return _perception(rule, block, fields, arguments, spaces, context.data_dir, origin)
+    return Op(
+        function=template["function"],
+        table=template["table"],
+        actions=_action_pattern(fields["actions"], spaces.actions),
+        rows=rows,
+        cols=_pattern(fields["cols"]),
+        params=fields["params"],
+        source=rule.location,
+        origin=origin,
+    )
+
+
+def _position(role: str) -> int:
+    """The 1-based tuple position of a rule role (documented in compiler.upper_rules)."""
+    return 1 if role == "block" else 2 + ROLES.index(role)
 
 
 def _resolve(kb: Any, rule: Rule, role: str, name: str) -> Any:
     wanted = ROLE_CLASSES[role]
-    position = (
-        1
-        if role == "block"
-        else 2 + ("location", "object", "peer", "condition", "target").index(role)
-    )
+    position = _position(role)
     if name not in kb.instances:
         raise rule_error(
             rule,
@@ -288,8 +306,7 @@ def _environment(kb: Any, block: Any, arguments: Mapping[str, Any]) -> Environme
             k: Value(p.value, "(no peer)", p.supplier) for k, p in defaults.parameters.items()
         }
     missing = {
-        role: f"give the rule a {role} (position "
-        f"{2 + ('location', 'object', 'peer', 'condition', 'target').index(role)})"
+        role: f"give the rule a {role} (position {_position(role)})"
         for role in INSTANCE_ROLES
         if role not in scopes
     }
