@@ -206,6 +206,12 @@ class BeliefController:
     """
 
     def __init__(self, model: Model, policy: Policy):
+        vectors = getattr(policy, "vectors", None)
+        if vectors is not None and np.shape(vectors)[-1] != model.num_states:
+            raise ValueError(
+                f"the policy's vectors have {np.shape(vectors)[-1]} entries but the model has "
+                f"{model.num_states} states"
+            )
         self.model = model
         self.policy = policy
         self.filter = BatchFilter(model)

@@ -154,6 +154,8 @@ def test_bad_arguments():
         simulate(tiger(), policy, episodes=0)
     with pytest.raises(ValueError, match="explicit horizon"):
         simulate(tiger(discount=1.0), policy, episodes=1)
+    with pytest.raises(ValueError, match="3 entries but the model has 2 states"):
+        simulate(tiger(), AlphaVectorPolicy(np.zeros((1, 3)), [0]), episodes=1)
     single = simulate(tiger(discount=1.0), policy, episodes=1, horizon=3)
     assert single.mean == -3.0 and single.ci95 == float("inf")
 
