@@ -65,67 +65,9 @@ from compiler.errors import Location, ModelFileError
 from compiler.model import Model
 
 from .policy import AlphaVectorPolicy
+from .state_split import MomdpLayout
 
 Layout = Literal["auto", "flat", "momdp"]
-
-
-# -- the flat <-> (x, y) correspondence ---------------------------------------------------
-
-
-@dataclass(frozen=True)
-class MomdpLayout:
-    """Where each flat state sits in SARSOP's ``(x, y)`` split of a model.
-
-    Attributes
-    ----------
-    x, y : numpy.ndarray of int, shape (|S|,)
-        Joint observed and joint hidden index of every flat state.
-    num_x, num_y : int
-        ``numObsValue`` and ``vectorLength`` of the model's policies.
-    """
-
-    x: np.ndarray
-    y: np.ndarray
-    num_x: int
-    num_y: int
-
-    @classmethod
-    def of(cls, model: Model) -> MomdpLayout:
-        """The split of ``model``'s state space (``num_x = 1`` without observed variables).
-
-        Examples
-        --------
-        >>> from compiler.model import Model
-        >>> from compiler.space import FactoredSpace, Variable
-        >>> import numpy as np
-        >>> S = FactoredSpace([Variable("power", ("off", "on"), observed=True),
-        ...                    Variable("valve", ("ok", "leaking"))])
-        >>> m = Model(S, FactoredSpace.flat(["wait"], "action"),
-        ...           FactoredSpace.flat(["z"], "observation"), [np.eye(4)],
-        ...           [np.ones((4, 1))], np.zeros((4, 1)), np.full(4, 0.25), 0.95)
-        >>> layout = MomdpLayout.of(m)
-        >>> layout.x.tolist(), layout.y.tolist(), layout.num_x, layout.num_y
-        ([0, 0, 1, 1], [0, 1, 0, 1], 2, 2)
-        """
-        space = model.states
-        digits = space.decode(np.arange(space.size))
-        observed = np.array([v.observed for v in space.variables], dtype=bool)
-
-        def joint(mask: np.ndarray) -> tuple[np.ndarray, int]:
-            sizes = space.sizes[mask]
-            strides = np.ones(sizes.size, dtype=np.int64)
-            for i in range(sizes.size - 2, -1, -1):
-                strides[i] = strides[i + 1] * sizes[i + 1]
-            return digits[:, mask] @ strides, int(np.prod(sizes))
-
-        x, num_x = joint(observed)
-        y, num_y = joint(~observed)
-        return cls(x=x, y=y, num_x=num_x, num_y=num_y)
-
-    @property
-    def is_flat(self) -> bool:
-        """True when nothing is fully observed (one ``x``)."""
-        return self.num_x == 1
 
 
 # -- writing -------------------------------------------------------------------------------

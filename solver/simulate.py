@@ -29,7 +29,7 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
@@ -38,7 +38,7 @@ import scipy.sparse as sp
 from compiler.model import Model
 
 from .policy import AlphaVectorPolicy, Policy
-from .policy_xml import MomdpLayout
+from .state_split import MomdpLayout
 
 #: Beliefs held at once are capped at about this many numbers (episodes x states).
 BATCH_ENTRIES = 4_000_000
@@ -54,7 +54,7 @@ class Controller(Protocol):
         """Start ``episodes`` new episodes from the model's initial belief.
 
         ``observed`` is each episode's start value of the fully observed state variables
-        (their joint index, :class:`~solver.policy_xml.MomdpLayout` ``x``; all 0 without any).
+        (their joint index, :class:`~solver.state_split.MomdpLayout` ``x``; all 0 without any).
         """
         ...
 
@@ -338,7 +338,6 @@ class SimulationResult:
     horizon: int
     seed: int | None
     truncation: float
-    info: dict[str, Any] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
         """JSON-ready summary (without the per-episode returns)."""

@@ -15,7 +15,8 @@ from compiler.errors import ModelFileError
 from compiler.model import Model
 from compiler.space import FactoredSpace, Variable
 from solver.policy import AlphaVectorPolicy
-from solver.policy_xml import MomdpLayout, one_step_value, read_policy, write_policy
+from solver.policy_xml import one_step_value, read_policy, write_policy
+from solver.state_split import MomdpLayout
 from solver.testing_models import tiger
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "policies"
