@@ -30,7 +30,9 @@ Examples
 >>> m = Model(S, A, Z, [[[0.9, 0.1], [0, 1]], [[1, 0], [1, 0]]], [[[0.8, 0.2], [0.3, 0.7]]] * 2,
 ...           [[0, -5], [-10, -5]], b0=[0.8, 0.2], discount=0.95, name="valve")
 >>> text = to_prism(m)
->>> print(text.splitlines()[12])
+>>> text.splitlines()[1:3]
+['//   s=0: ok', '//   s=1: leaking']
+>>> print(text.splitlines()[17])
   [repair] started & s=0 -> 0.8 : (s'=0) & (o'=0) + 0.2 : (s'=0) & (o'=1);
 """
 
@@ -83,8 +85,12 @@ def to_prism(model: Model) -> str:
     model = normalised(model, "prism")
     n_s, n_o = model.num_states, model.num_observations
     actions = PRISM_NAMES.unique(model.actions.names())
+    legend = [f"//   s={i}: {name}" for i, name in enumerate(model.states.names())]
+    legend += [f"//   o={z}: {name}" for z, name in enumerate(model.observations.names())]
     out = [
         f"// {model.name}: exported by pomdpc (observations folded into the state)",
+        *legend,
+        f"//   o={n_o}: nothing observed yet, o={n_o + 1}: before the start",
         "pomdp",
         "",
         "observables o endobservables",
