@@ -124,12 +124,13 @@ class ProbabilityTable:
     def _clear(self, a: int, r: int, c: int, statement: int) -> None:
         seq = _seq_of(statement, clear=True)
         actions = slice(None) if a == ALL else a
+        # keep the latest clear: reset rows are filled in at the end, after later statements
         if r == ALL and c == ALL:
-            self._matrix_clear[actions] = seq
+            self._matrix_clear[actions] = np.maximum(self._matrix_clear[actions], seq)
         elif c == ALL:
-            self._row_clear[actions, r] = seq
+            self._row_clear[actions, r] = np.maximum(self._row_clear[actions, r], seq)
         else:
-            self._col_clear[actions, c] = seq
+            self._col_clear[actions, c] = np.maximum(self._col_clear[actions, c], seq)
 
     def _add_batch(
         self, a: int, rows: np.ndarray, cols: np.ndarray, values: np.ndarray, statement: int
