@@ -120,6 +120,13 @@ def product_layout(model: Model) -> ProductLayout:
     Returns
     -------
     ProductLayout
+
+    Examples
+    --------
+    >>> from compiler.export.examples import valve
+    >>> layout = product_layout(valve())
+    >>> layout.model_state().tolist(), layout.observation().tolist()
+    ([-1, 0, 1, 0, 0, 1, 1], [0, 1, 1, 2, 3, 2, 3])
     """
     n_o = model.num_observations
     keys = np.unique(np.concatenate([_pair_keys(o, n_o) for o in model.O]))
@@ -211,6 +218,18 @@ def to_drn(model: Model) -> str:
     ------
     compiler.errors.ValidationError
         If a row of T or O is not a distribution.
+
+    Examples
+    --------
+    >>> from compiler.export.examples import valve
+    >>> m = valve(); successors(m, product_layout(m), 0).toarray()[0].round(2).tolist()
+    [0.72, 0.18, 0.03, 0.07]
+
+    Examples
+    --------
+    >>> from compiler.export.examples import valve
+    >>> [line.strip() for line in to_drn(valve()).splitlines() if "action" in line][:3]
+    ['action start [0.0]', 'action wait [0.0]', 'action repair [5.0]']
     """
     return "".join(_chunks(model))
 

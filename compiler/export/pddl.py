@@ -366,6 +366,13 @@ def build(
     compiler.errors.ValidationError
         If the model is malformed, the goal label is unknown or empty, or
         ``determinisation`` is unknown.
+
+    Examples
+    --------
+    >>> from compiler.export.examples import valve
+    >>> texts = build(valve(), determinisation="most-likely")
+    >>> [line.strip() for line in texts.problem.splitlines() if "succ-" in line]
+    ['(succ-repair leaking ok)']
     """
     model = normalised(model, "pddl")
     if determinisation not in ("all-outcomes", "most-likely"):
@@ -482,6 +489,16 @@ def write(
     Returns
     -------
     PddlTexts
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from compiler.export.examples import valve
+    >>> out = Path(tempfile.mkdtemp()) / "valve_domain.pddl"
+    >>> write(valve(), out).goal_states.tolist()  # no labels: the states of maximal reward
+    [0]
+    >>> sorted(p.name for p in out.parent.iterdir())[:2]
+    ['valve_domain.pddl', 'valve_domain.ppddl']
     """
     texts = build(model, determinisation=determinisation, goal=goal)
     for key, target in companion_paths(path).items():

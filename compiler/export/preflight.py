@@ -108,6 +108,11 @@ def require_well_formed(model: Model, format_name: str) -> None:
     ------
     ValidationError
         Naming the first non-stochastic row (action and state names) or bad scalar.
+
+    Examples
+    --------
+    >>> from compiler.export.examples import valve
+    >>> require_well_formed(valve(), "drn")  # silent when the model is fine
     """
     prefix = f"cannot export to {format_name}: "
     for kind, mats in (("T", model.T), ("O", model.O)):

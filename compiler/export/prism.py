@@ -81,6 +81,12 @@ def to_prism(model: Model) -> str:
     ------
     compiler.errors.ValidationError
         If a row of T or O is not a distribution.
+
+    Examples
+    --------
+    >>> from compiler.export.examples import valve
+    >>> [line for line in to_prism(valve()).splitlines() if "[repair] started & s=1 ->" in line]
+    ["  [repair] started & s=1 -> 0.8 : (s'=0) & (o'=0) + 0.2 : (s'=0) & (o'=1);"]
     """
     model = normalised(model, "prism")
     n_s, n_o = model.num_states, model.num_observations
