@@ -24,13 +24,8 @@ its induced DTMC (see the tests).
 
 Examples
 --------
->>> import numpy as np
->>> from compiler.model import Model
->>> from compiler.space import FactoredSpace
->>> S = FactoredSpace.flat(["ok", "leaking"]); A = FactoredSpace.flat(["wait", "repair"], "act")
->>> Z = FactoredSpace.flat(["dry", "wet"], "sensor")
->>> m = Model(S, A, Z, [[[0.9, 0.1], [0, 1]], [[1, 0], [1, 0]]], [[[0.8, 0.2], [0.3, 0.7]]] * 2,
-...           [[0, -5], [-10, -5]], b0=[0.8, 0.2], discount=0.95, name="valve")
+>>> from compiler.export.examples import valve
+>>> m = valve()
 >>> layout = product_layout(m)
 >>> layout.num_states, layout.num_choices, layout.num_observations
 (7, 13, 4)

@@ -42,13 +42,8 @@ where needed so that their sum never exceeds 1 (``pypddl`` refuses a sum above 1
 
 Examples
 --------
->>> import numpy as np
->>> from compiler.model import Model
->>> from compiler.space import FactoredSpace
->>> S = FactoredSpace.flat(["ok", "leaking"]); A = FactoredSpace.flat(["wait", "repair"], "act")
->>> Z = FactoredSpace.flat(["dry", "wet"], "sensor")
->>> m = Model(S, A, Z, [[[0.9, 0.1], [0, 1]], [[1, 0], [1, 0]]], [[[0.8, 0.2], [0.3, 0.7]]] * 2,
-...           [[0, -5], [-10, -5]], b0=[0.8, 0.2], discount=0.95, name="valve")
+>>> from compiler.export.examples import valve
+>>> m = valve()
 >>> texts = build(m)
 >>> [line.strip() for line in texts.domain.splitlines() if "(:action" in line]
 ['(:action wait', '(:action repair']

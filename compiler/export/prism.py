@@ -22,13 +22,8 @@ PRISM parser takes exponents).
 
 Examples
 --------
->>> import numpy as np
->>> from compiler.model import Model
->>> from compiler.space import FactoredSpace
->>> S = FactoredSpace.flat(["ok", "leaking"]); A = FactoredSpace.flat(["wait", "repair"], "act")
->>> Z = FactoredSpace.flat(["dry", "wet"], "sensor")
->>> m = Model(S, A, Z, [[[0.9, 0.1], [0, 1]], [[1, 0], [1, 0]]], [[[0.8, 0.2], [0.3, 0.7]]] * 2,
-...           [[0, -5], [-10, -5]], b0=[0.8, 0.2], discount=0.95, name="valve")
+>>> from compiler.export.examples import valve
+>>> m = valve()
 >>> text = to_prism(m)
 >>> text.splitlines()[1:3]
 ['//   s=0: ok', '//   s=1: leaking']
