@@ -11,7 +11,7 @@
 # Rule positions: [block, location, object, peer, condition, target]; "*" = not given.
 name: hospital
 description: Bring medication from the pharmacy to the room a nurse names (speech only).
-discount: 0.95
+discount: 0.9
 
 variables:
   navigation: [NurseStation, Corridor, Pharmacy, Room12, Room20]
