@@ -25,11 +25,23 @@ def test_round_trip_keeps_classes_instances_and_parameters(tmp_path):
     assert describe(read_owl(tmp_path / "twice.owl")) == describe(source)
 
 
+#: The owlready2 release that wrote the committed file; another one may order RDF/XML
+#: differently, so byte equality is only checked with it (the semantic --check always runs).
+WRITTEN_WITH = "0.51"
+
+
+def test_committed_owl_file_is_in_sync_with_its_source():
+    assert main(["--check"]) == 0
+
+
+@pytest.mark.skipif(
+    owlready2.VERSION != WRITTEN_WITH,
+    reason=f"byte layout is owlready2 {WRITTEN_WITH}'s; this is {owlready2.VERSION}",
+)
 def test_committed_owl_file_is_regenerated_identically(tmp_path):
     regenerated = tmp_path / "pomdpc.owl"
     assert main(["-o", str(regenerated)]) == 0
     assert regenerated.read_bytes() == OWL_FILE.read_bytes(), "run: python -m ontology.build"
-    assert main(["--check"]) == 0
 
 
 def test_check_reports_a_stale_file(tmp_path, capsys):
