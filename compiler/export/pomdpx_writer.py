@@ -95,6 +95,7 @@ def _document(model: Model) -> Iterator[str]:
     layout = {
         "states": "factored" if states_factored else "joint",
         "observations": "factored" if obs_factored else "joint",
+        "actions": "joint",  # SARSOP reads one ActionVar: a factored action space is joined
     }
     spaces = {"states": S, "actions": model.actions, "observations": Z}
     declared = written_spaces(spaces, layout)
@@ -114,7 +115,8 @@ def _document(model: Model) -> Iterator[str]:
             strict=True,
         )
     ]
-    (action_name,) = POMDPX_NAMES.unique([model.actions.variables[0].name], names)
+    action_variable = model.actions.variables[0].name if model.actions.is_flat else "action"
+    (action_name,) = POMDPX_NAMES.unique([action_variable], names)
     action = Axis(action_name, list(declared["actions"].variables[0].values))
     (reward_name,) = POMDPX_NAMES.unique(["reward"], names)
     observed = (

@@ -215,3 +215,23 @@ def test_random_product_models_are_written_factored_and_read_back(model):
     assert text.count("<StateVar ") == len(model.states.variables)
     assert again.allclose(model)
     assert again.states == model.states
+
+
+def test_factored_action_space_is_one_joint_action_variable(tmp_path):
+    model = product_model()
+    actions = FactoredSpace([Variable("arm", ("up", "down", "rest")), Variable("speed", ("slow",))])
+    model = Model(
+        model.states,
+        actions,
+        model.observations,
+        model.T,
+        model.O,
+        model.R,
+        model.b0,
+        model.discount,
+    )
+    write(model, tmp_path / "arms.pomdpx")
+    text = (tmp_path / "arms.pomdpx").read_text()
+    assert '<ActionVar vname="action"><ValueEnum>up_slow down_slow rest_slow</ValueEnum>' in text
+    again = read(tmp_path / "arms.pomdpx")
+    assert again.actions == actions and again.allclose(model)
