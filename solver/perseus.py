@@ -39,6 +39,14 @@ def random_beliefs(run: PointBasedRun, count: int, horizon: int) -> list[np.ndar
     The walk samples the observation from ``P(o | b, a)`` directly (no hidden state); it
     stops after ``5 * count`` steps, or once :data:`IDLE_WALKS` walks in a row found nothing
     new, so models with few reachable beliefs give a small set quickly.
+
+    Examples
+    --------
+    >>> from solver.testing_models import tiger
+    >>> run = PointBasedRun(tiger())
+    >>> beliefs = random_beliefs(run, 5, horizon=10)
+    >>> len(beliefs), beliefs[0].tolist()
+    (5, [0.5, 0.5])
     """
     sm, rng = run.sm, run.rng
     beliefs = [sm.b0.copy()]

@@ -39,8 +39,22 @@ def point_backup(
 ) -> tuple[np.ndarray, int, float]:
     """The Bellman backup of the alpha set at one sparse belief.
 
-    ``succ`` may pass the belief's successors when the caller keeps them. Returns the new
-    alpha vector, its action and its value at the belief.
+    ``succ`` may pass the belief's successors when the caller keeps them.
+
+    Parameters
+    ----------
+    sm : SolverModel
+    gamma : AlphaSet
+        The current lower bound.
+    idx, vals : numpy.ndarray
+        The sparse belief.
+    succ : Successors, optional
+
+    Returns
+    -------
+    (numpy.ndarray, int, float)
+        The new alpha vector, its action and its value at the belief (see the module
+        example).
     """
     if succ is None:
         succ = sm.successors(idx, vals)
@@ -89,7 +103,13 @@ class SuccessorCache:
 
 
 def belief_matrix(beliefs: list[np.ndarray], num_states: int) -> sp.csr_matrix:
-    """Stack dense beliefs as a CSR matrix ``(n, |S|)``."""
+    """Stack dense beliefs as a CSR matrix ``(n, |S|)``.
+
+    Examples
+    --------
+    >>> belief_matrix([np.array([1.0, 0.0]), np.array([0.5, 0.5])], 2).nnz
+    3
+    """
     return sp.csr_matrix(np.vstack(beliefs)) if beliefs else sp.csr_matrix((0, num_states))
 
 
