@@ -18,6 +18,10 @@ import argparse
 import time
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from compiler.model import Model
 
 PROJECT = Path(__file__).resolve().parents[1]
 MODELS = PROJECT.parent / "shared" / "benchmarks" / "pomdp"
@@ -36,7 +40,8 @@ def sarsop_bounds(model_file: str) -> tuple[str, str]:
     return "", ""
 
 
-def load(model_file: str):  # noqa: ANN201 - a Model
+def load(model_file: str) -> Model:
+    """A shared benchmark model."""
     from compiler.io import load_model
 
     with warnings.catch_warnings():
