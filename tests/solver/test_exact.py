@@ -128,3 +128,10 @@ def test_brackets_sarsop_on_tiny_benchmarks(model_file):
     assert sarsop_lower <= policy.upper + slack
     assert policy.lower <= sarsop_upper + slack
     assert policy.upper - policy.lower <= 2e-3
+
+
+def test_unreachable_targets_are_refused_up_front():
+    with pytest.raises(ExactSolverLimit, match="below what pruning with tolerance"):
+        exact_value_iteration(tiger(), epsilon=1e-9)
+    with pytest.raises(ExactSolverLimit, match="did not converge in 3 backups"):
+        exact_value_iteration(tiger(), epsilon=1e-2, max_iterations=3)
