@@ -50,8 +50,7 @@ def scaled_waiter(tables: int, extra_regions: int) -> dict:
     fillers = [f"Hall{i}" for i in range(1, extra_regions + 1)]
     destinations = [f"DestT{i}" for i in range(1, tables + 1)]
     delivers = [f"deliver_t{i}" for i in range(1, tables + 1)]
-    dialog_actions = ["greet", "call_out", "ask_wish", "ask_destination", "ask_again", "farewell"]
-    silent_actions = ["idle", "fetch_cup", "return", *delivers]
+    dialog_actions = ["greet", "call_out", "ask_wish", "farewell"]
     point = {d: ("PointLeft" if i % 2 else "PointRight") for i, d in enumerate(destinations, 1)}
     instances: dict[str, dict] = {
         region: {"class": "Region", "comment": "generated region"}
@@ -85,9 +84,9 @@ def scaled_waiter(tables: int, extra_regions: int) -> dict:
         "inherits": "SpeechRecognition1",
         "parameters": {"utterances": utterances, "actions": dialog_actions, "cutoff": 0.2},
     }
-    instances["SilenceK"] = {
-        "inherits": "SpeechSilence0",
-        "parameters": {"actions": silent_actions},
+    instances["SpeechK2"] = {
+        "inherits": "SpeechK",
+        "parameters": {"actions": ["ask_destination", "ask_again"]},
     }
     rules: list[list] = [
         ["Idle0"],
@@ -104,24 +103,19 @@ def scaled_waiter(tables: int, extra_regions: int) -> dict:
         ["Farewell0", "LabRegC"],
         ["Arrival0"],
         ["Attention0"],
-        ["Interruption0"],
-        ["Pointing0"],
         ["Leaving0"],
         ["Leaving1"],
         ["Localisation0"],
-        ["SpeechK"],
-        ["SilenceK"],
+        ["SpeechSilence0"],
+        ["SpeechK", "LabRegC"],
+        ["SpeechK2", "LabRegB"],
+        ["OutOfView0"],
         ["ActivityRecognition0", "LabRegC"],
         ["ActivityRecognition0", "LabRegB"],
-        *[
-            ["OutOfView0", r]
-            for r in BASE_REGIONS + table_regions + fillers
-            if r not in ("LabRegB", "LabRegC")
-        ],
     ]
     return {
         "name": f"waiter_t{tables}_h{extra_regions}",
-        "discount": 0.95,
+        "discount": 0.9,
         "variables": {
             "navigation": BASE_REGIONS + table_regions + fillers,
             "dialog": ["NoDialog", "Greeted", "WishCup", *destinations],

@@ -20,7 +20,12 @@ SpeechRecognition0:
       DestLeft: to the left table please
       DestRight: to the right table please
     confusionTable: data/waiter_speech_confusion.yaml
-    actions: [greet, call_out, ask_wish, ask_destination, ask_again, farewell]
+    actions: [greet, call_out, ask_wish, farewell]
+
+SpeechRecognition2:
+  inherits: SpeechRecognition0
+  comment: The same recogniser for the answers about the destination (asked at the hand-over spot).
+  parameters: {actions: [ask_destination, ask_again]}
 
 SpeechRecognition1:
   inherits: SpeechRecognition0
@@ -30,17 +35,19 @@ SpeechRecognition1:
 
 SpeechSilence0:
   class: ConstantPercept
-  comment: When the robot asks nothing, nobody answers; the recogniser reports silence.
-  source: "modelling choice: no utterance is expected after non-dialog actions"
-  parameters:
-    variable: dialog
-    percept: NoDialog
-    actions: [idle, fetch_cup, deliver_left, deliver_right, return]
+  comment: >-
+    Nobody answers unless asked: the recogniser reports silence. Write this rule first and
+    refine it with speech-recognition rules where and when the person does answer (the
+    later perception rule for a modality wins).
+  source: "modelling choice: no utterance is expected unless the robot asked"
+  parameters: {variable: dialog, percept: NoDialog}
 
 OutOfView0:
   class: ConstantPercept
-  comment: Away from the guest area the camera sees nobody (rules name the places).
-  source: "modelling choice: the person is visible only from the guest area"
+  comment: >-
+    The camera sees nobody; refine it with activity-recognition rules where the person is
+    in view.
+  source: "modelling choice: the person is visible only from where rules say so"
   parameters: {variable: activity, percept: Absent}
 
 ActivityRecognition0:

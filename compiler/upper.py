@@ -15,7 +15,8 @@ its inheritance chain, supplies the numbers. Each template becomes one
   probabilities; without a peer the ``Peer`` class defaults apply;
 - perception blocks give one similarity metric per modality; for every action and location
   the metrics of all perception rules that apply are combined into one ``similarity`` op
-  (the product observation model, seed 002 IV.C).
+  (the product observation model, seed 002 IV.C); when two rules model the same modality
+  there, the later one wins (a general rule refined by a specific one).
 
 Ops keep rule order (which is the superimposition order of the lower tier), perception ops
 come last (they write only ``O``).
@@ -583,16 +584,15 @@ def _combine_perception(perceptions: list[_Perception], spaces: Any) -> list[Op]
 
 
 def _merged_metrics(parts: list[_Perception]) -> tuple[dict[str, Any], list[dict[str, Any]]]:
-    metrics: dict[str, Any] = {}
+    """Metrics per observed variable; a later rule for the same variable replaces an earlier.
+
+    So a general rule (``[SpeechSilence0]``: nobody speaks) can be refined by a specific one
+    (``[SpeechRecognition0, LabRegC]``), as later ``set`` ops win in the lower tier.
+    """
     owner: dict[str, _Perception] = {}
     for part in parts:
-        for name, metric in part.metrics.items():
-            if name in metrics:
-                raise ScenarioError(
-                    f"rules {owner[name].rule.text} and {part.rule.text} both model the "
-                    f"observation of '{name}' for the same actions and states",
-                    part.rule.location,
-                    "restrict one of them with 'actions' or a location",
-                )
-            metrics[name], owner[name] = metric, part
-    return metrics, [p.origin for p in parts]
+        for name in part.metrics:
+            owner[name] = part
+    metrics = {name: part.metrics[name] for name, part in owner.items()}
+    used = [p for p in parts if any(owner[name] is p for name in owner)]
+    return metrics, [p.origin for p in used]

@@ -92,9 +92,6 @@ rules:
           DestRoom12: to room twelve
           DestRoom20: to room twenty
         actions: [greet, ask_wish, ask_room, ask_again, farewell]
-    WardSilence0:
-      inherits: SpeechSilence0
-      parameters: {actions: [idle, fetch_medication, deliver_room12, deliver_room20, return]}
     WardCamera0:
       inherits: ActivityRecognition0
       parameters: {margins: {Passing: {Facing: 1.0}}}
@@ -116,10 +113,7 @@ rules:
     - [Interruption0]
     - [NurseLeaves0]
     - [Localisation0]
-    - [WardSpeech0]
-    - [WardSilence0]
-    - [WardCamera0, NurseStation]
-    - [OutOfView0, Corridor]
-    - [OutOfView0, Pharmacy]
-    - [OutOfView0, Room12]
-    - [OutOfView0, Room20]
+    - [SpeechSilence0]                 # nobody speaks unless asked ...
+    - [WardSpeech0, NurseStation]      # ... by the robot at the nurse station
+    - [OutOfView0]                     # the nurse is seen only ...
+    - [WardCamera0, NurseStation]      # ... at the station

@@ -60,15 +60,12 @@ rules:
   # and [Pointing0] (a pointing arm is lowered again); adding them composes by the same
   # rule, but makes the model markedly slower to solve to a tight bound.
 
-  # -- perception: one metric per modality, combined into the product observation model --
+  # -- perception: one metric per modality, combined into the product observation model;
+  #    a later rule for a modality refines an earlier, general one --
   - [Localisation0]
-  - [SpeechRecognition0]       # confusion table (experimentally acquired, seed 002 IV.C)
-  - [SpeechSilence0]           # after non-dialog actions the recogniser hears silence
-  - [ActivityRecognition0, LabRegC]   # the person is visible from the waiting position
+  - [SpeechSilence0]                  # nobody speaks unless asked ...
+  - [SpeechRecognition0, LabRegC]     # ... answers to greeting, offer, goodbye (confusion
+  - [SpeechRecognition2, LabRegB]     #     table), answers about the destination
+  - [OutOfView0]                      # the camera sees the person only ...
+  - [ActivityRecognition0, LabRegC]   # ... from the waiting position
   - [ActivityRecognition0, LabRegB]   # ... and from the hand-over spot
-  - [OutOfView0, Base]                # ... and from nowhere else
-  - [OutOfView0, LabRegA]
-  - [OutOfView0, Kitchen]
-  - [OutOfView0, Corridor]
-  - [OutOfView0, TableLeft]
-  - [OutOfView0, TableRight]
