@@ -193,3 +193,21 @@ rules:
     row = model.T[model.actions.index("greet")][model.states.index("LabRegB|NoDialog|Facing")]
     assert row[0, model.states.index("LabRegB|Greeted|Facing")] == pytest.approx(0.3)
     assert model.actions.names() == ["idle", "greet"]
+
+
+def test_a_later_perception_rule_refines_an_earlier_one():
+    model, ops = model_of(
+        "- [Introduction0, LabRegC]\n- [Localisation0]\n- [SpeechSilence0]\n"
+        "- [SpeechRecognition1, LabRegC]"
+    )
+    greet = ACTIONS.index("greet")
+    heard = STATES.index("LabRegC|NoDialog|Facing")
+    for region, informative in (("LabRegC", True), ("LabRegA", False)):
+        row = model.O[greet][STATES.index(f"{region}|Greeted|Facing")].toarray().ravel()
+        heard_greeting = row[STATES.mask({"dialog": "Greeted"})].sum()  # observations mirror
+        assert (heard_greeting > 0.5) == informative
+        assert row.sum() == pytest.approx(1.0)
+    assert model.O[greet][heard].sum() == pytest.approx(1.0)
+    combined = {tuple(o["block"] for o in op.origin["combined"]) for op in ops if op.table == "O"}
+    assert ("Localisation0", "SpeechRecognition1") in combined  # silence was replaced there
+    assert ("Localisation0", "SpeechSilence0") in combined
