@@ -64,5 +64,4 @@ class HSVI(BoundSearch):
                 break
             node = tree.child(node, edge)
             path.append(node)
-        for visited in reversed(path):
-            self.backup(visited)
+        self.back_up_path(path)

@@ -161,8 +161,7 @@ class SARSOP(HSVI):
             width /= gamma
             node = child
             path.append(node)
-        for visited in reversed(path):
-            self.backup(visited)
+        self.back_up_path(path)
 
     def valid_edges(self, node: int) -> np.ndarray:
         """Edges under actions that may be optimal: ``Q_U(b, a) >= L(b)``."""

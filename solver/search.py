@@ -38,6 +38,8 @@ from .sawtooth_kernel import compiled_scan
 
 #: An alpha vector is kept only if it raises the node's bound by more than this.
 IMPROVEMENT = 1e-12
+#: Path nodes with this much mass on one state get that corner backed up too.
+CORNER_MASS = 0.5
 #: Models with at least this many states use the compiled sawtooth scan.
 COMPILED_FROM = 20
 #: Pruning may use at most this share of the elapsed time.
@@ -111,7 +113,8 @@ class BoundSearch:
 
     # -- bounds at nodes ------------------------------------------------------------
     def lower_root(self) -> float:
-        """Lower bound at the initial belief."""
+        """Lower bound at the initial belief (refreshed with vectors added since its backup)."""
+        self.refresh_lower(self.root)
         return float(self.tree.lower.view()[self.root])
 
     def upper_root(self) -> float:
@@ -226,6 +229,27 @@ class BoundSearch:
         self.backup_upper(node)
         self.tree.visits.view()[node] += 1
         self.backups += 1
+
+    def back_up_path(self, path: list[int]) -> None:
+        """Back up a trial's path deepest first, then the corners it came close to.
+
+        A corner belief ``e_s`` backed up gives the pair ``(e_s, U(e_s))``, which lowers the
+        sawtooth of every belief with mass on ``s`` as a better corner value would. The
+        fast-informed corners are loose where observations are noisy, and trials that reach
+        peaked beliefs never reach the exact corner, so the corners of path nodes with at
+        least :data:`CORNER_MASS` on one state are backed up too.
+        """
+        for visited in reversed(path):
+            self.backup(visited)
+        corners = set()
+        for visited in path:
+            idx, vals = self.tree.belief(visited)
+            k = int(np.argmax(vals))
+            if vals[k] >= CORNER_MASS and vals.size > 1:
+                corners.add(int(idx[k]))
+        for state in sorted(corners):
+            corner = self.tree.add_belief(np.array([state], dtype=np.int64), np.ones(1))
+            self.backup(corner)
 
     # -- edge quantities used by trials -----------------------------------------------
     def action_edges(self, node: int, action: int) -> np.ndarray:
