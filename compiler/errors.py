@@ -36,7 +36,30 @@ class Location:
         return f"{self.file}:{self.line}:{self.column}"
 
 
-class PomdpcError(Exception):
+class _Located:
+    """A message with an optional location and hint, rendered the mypy way."""
+
+    severity = "error"
+
+    def __init__(self, message: str, location: Location | None = None, hint: str | None = None):
+        self.message = message
+        self.location = location
+        self.hint = hint
+        super().__init__(self.format())
+
+    def format(self) -> str:
+        """Return the one-line ``FILE:LINE:COL: SEVERITY: MESSAGE (HINT)`` rendering."""
+        prefix = f"{self.location}: " if self.location is not None else ""
+        text = f"{prefix}{self.severity}: {self.message}"
+        if self.hint:
+            text += f" ({self.hint})"
+        return text
+
+    def __str__(self) -> str:
+        return self.format()
+
+
+class PomdpcError(_Located, Exception):
     """Base of every error pomdpc reports to a user (CLI exit code 2).
 
     Parameters
@@ -48,25 +71,6 @@ class PomdpcError(Exception):
     hint : str, optional
         How to fix it, e.g. ``"did you mean 'Kitchen'?"``.
     """
-
-    severity = "error"
-
-    def __init__(self, message: str, location: Location | None = None, hint: str | None = None):
-        self.message = message
-        self.location = location
-        self.hint = hint
-        super().__init__(self.format())
-
-    def format(self) -> str:
-        """Return the one-line ``FILE:LINE:COL: error: MESSAGE (HINT)`` rendering."""
-        prefix = f"{self.location}: " if self.location is not None else ""
-        text = f"{prefix}{self.severity}: {self.message}"
-        if self.hint:
-            text += f" ({self.hint})"
-        return text
-
-    def __str__(self) -> str:
-        return self.format()
 
 
 class ScenarioError(PomdpcError, ValueError):
@@ -85,28 +89,13 @@ class ValidationError(PomdpcError, ValueError):
     """A compiled model breaks an invariant (non-stochastic row, negative entry, ...)."""
 
 
-class PomdpcWarning(UserWarning):
+class PomdpcWarning(_Located, UserWarning):
     """A located warning (a quirk a reader accepted, an unreachable state, ...).
 
     Raised through :func:`warnings.warn`; the CLI prints it as ``FILE:LINE:COL: warning: ...``.
     """
 
-    def __init__(self, message: str, location: Location | None = None, hint: str | None = None):
-        self.message = message
-        self.location = location
-        self.hint = hint
-        super().__init__(self.format())
-
-    def format(self) -> str:
-        """Return the one-line ``FILE:LINE:COL: warning: MESSAGE (HINT)`` rendering."""
-        prefix = f"{self.location}: " if self.location is not None else ""
-        text = f"{prefix}warning: {self.message}"
-        if self.hint:
-            text += f" ({self.hint})"
-        return text
-
-    def __str__(self) -> str:
-        return self.format()
+    severity = "warning"
 
 
 def did_you_mean(word: str, choices: Iterable[str], *, limit: int = 8) -> str:
