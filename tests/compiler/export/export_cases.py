@@ -9,7 +9,9 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import pytest
 
+from compiler.errors import ValidationError
 from compiler.io import load_model
 from compiler.model import Model
 from compiler.space import FactoredSpace, Variable
@@ -107,6 +109,15 @@ def load(path: Path) -> Model:
 def exportable(model: Model) -> bool:
     """False for a model the exporters must refuse (an empty T or O row, e.g. mini-hall2)."""
     return all(np.all(np.diff(m.indptr) > 0) for m in model.T + model.O)
+
+
+def refused(model: Model, write, path) -> bool:
+    """True (after checking ``write`` refuses it) for a model no exporter may write."""
+    if exportable(model):
+        return False
+    with pytest.raises(ValidationError, match="sums to 0.0, not 1"):
+        write(model, path)
+    return True
 
 
 # -- fixed policies: Storm's induced DTMC and an independent numpy solve ------------------

@@ -14,6 +14,7 @@ from tests.compiler.export.export_cases import (
     exportable,
     load,
     numpy_policy_cost,
+    refused,
     scenario_files,
     storm_policy_dtmc,
     tiger,
@@ -85,9 +86,7 @@ def test_model_labels_become_state_labels(tmp_path):
 @pytest.mark.parametrize("path", MODEL_FILES, ids=[p.name for p in MODEL_FILES])
 def test_every_scenario_and_benchmark_is_accepted_by_storm(path, tmp_path):
     model = load(path)
-    if not exportable(model):
-        with pytest.raises(ValidationError, match="sums to 0.0, not 1"):
-            drn.write(model, tmp_path / "refused.drn")
+    if refused(model, drn.write, tmp_path / "refused.drn"):
         return
     check_accepted(model, tmp_path)
 

@@ -21,8 +21,8 @@ from compiler.model import Model
 from compiler.space import FactoredSpace
 from tests.compiler.export.export_cases import (
     benchmark_files,
-    exportable,
     load,
+    refused,
     scenario_files,
     tiger,
     valve2,
@@ -82,9 +82,7 @@ def facts(problem, name: str) -> set[tuple[str, ...]]:
 @pytest.mark.parametrize("path", MODEL_FILES, ids=[p.name for p in MODEL_FILES])
 def test_every_scenario_and_benchmark_parses(path, tmp_path):
     model = load(path)
-    if not exportable(model):
-        with pytest.raises(ValidationError, match="sums to 0.0, not 1"):
-            export.write(model, tmp_path / "refused_domain.pddl")
+    if refused(model, export.write, tmp_path / "refused_domain.pddl"):
         return
     paths = write(model, tmp_path)
     domain, _ = parse_classical(paths)

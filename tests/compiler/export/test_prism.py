@@ -8,7 +8,6 @@ import json
 import numpy as np
 import pytest
 
-from compiler.errors import ValidationError
 from compiler.export import drn, prism
 from compiler.model import Model
 from tests.compiler.export.export_cases import (
@@ -16,6 +15,7 @@ from tests.compiler.export.export_cases import (
     exportable,
     load,
     numpy_policy_cost,
+    refused,
     scenario_files,
     storm_policy_dtmc,
     tiger,
@@ -94,9 +94,7 @@ def valuation(built, state: int) -> dict:
 @pytest.mark.parametrize("path", SMALL, ids=[p.name for p in SMALL])
 def test_scenarios_and_benchmarks_build_in_storm(path, tmp_path):
     model = load(path)
-    if not exportable(model):
-        with pytest.raises(ValidationError, match="sums to 0.0, not 1"):
-            prism.write(model, tmp_path / "refused.prism")
+    if refused(model, prism.write, tmp_path / "refused.prism"):
         return
     built = build(model, tmp_path)
     layout = drn.product_layout(model)

@@ -11,14 +11,13 @@ import warnings
 import numpy as np
 import pytest
 
-from compiler.errors import ValidationError
 from compiler.export import rddl, rddl_tables
 from compiler.model import Model
 from compiler.space import FactoredSpace
 from tests.compiler.export.export_cases import (
     benchmark_files,
-    exportable,
     load,
+    refused,
     scenario_files,
     tiger,
     valve2,
@@ -76,9 +75,7 @@ def test_pyrddlgym_builds_a_pomdp_and_steps_every_action(model, tmp_path):
 @pytest.mark.parametrize("path", MODEL_FILES, ids=[p.name for p in MODEL_FILES])
 def test_every_scenario_and_benchmark_compiles_in_pyrddlgym(path, tmp_path):
     model = load(path)
-    if not exportable(model):
-        with pytest.raises(ValidationError, match="sums to 0.0, not 1"):
-            rddl.write(model, tmp_path / "refused_domain.rddl")
+    if refused(model, rddl.write, tmp_path / "refused_domain.rddl"):
         return
     export, env = make_env(model, tmp_path)
     step_every_action(model, export, env)
