@@ -225,23 +225,20 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     now = [f.name for f in states] + [action.name]
     primed = [f.name + "'" for f in states] + [action.name]
 
-    transition_cpfs: list[Cpf] = []
-    for i, fluent in enumerate(states):
-        name = names.identifier(f"TRANS_{fluent.name}")
-        if t_margs is not None:
-            cpf = conditional(name, [m[i] for m in t_margs], state_space, parents, now, fluent)
-        else:
-            cpf = joint_conditional(name, model.T, state_space, parents, now, fluent)
-        transition_cpfs.append(cpf)
+    def cpfs(prefix, fluents, marginals, tables, reads) -> list[Cpf]:
+        """One CPF per fluent: per-variable tables where they factor, else the joint."""
+        out: list[Cpf] = []
+        for i, fluent in enumerate(fluents):
+            name = names.identifier(f"{prefix}_{fluent.name}")
+            if marginals is not None:
+                rows = [m[i] for m in marginals]
+                out.append(conditional(name, rows, state_space, parents, reads, fluent))
+            else:
+                out.append(joint_conditional(name, tables, state_space, parents, reads, fluent))
+        return out
 
-    observation_cpfs: list[Cpf] = []
-    for j, fluent in enumerate(observations):
-        name = names.identifier(f"OBS_{fluent.name}")
-        if o_margs is not None:
-            cpf = conditional(name, [m[j] for m in o_margs], state_space, parents, primed, fluent)
-        else:
-            cpf = joint_conditional(name, model.O, state_space, parents, primed, fluent)
-        observation_cpfs.append(cpf)
+    transition_cpfs = cpfs("TRANS", states, t_margs, model.T, now)
+    observation_cpfs = cpfs("OBS", observations, o_margs, model.O, primed)
 
     reward_shaped = model.R.reshape(*state_space.sizes, model.num_actions)
     reward_table, reward_kept = dense_table(
