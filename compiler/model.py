@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -345,8 +345,3 @@ def belief_update(
     if total <= 0.0:
         return predicted, 0.0
     return joint / total, total
-
-
-def label_masks(space: FactoredSpace, labels: Mapping[str, Any]) -> dict[str, np.ndarray]:
-    """Turn ``{proposition: pattern}`` into ``{proposition: bool mask}`` over ``space``."""
-    return {name: space.mask(pattern) for name, pattern in labels.items()}
