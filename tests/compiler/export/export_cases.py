@@ -89,9 +89,10 @@ def _listed_states() -> dict[str, int]:
     return {m[1]: int(m[2]) for m in re.finditer(r"^\| `([^`]+)` \| (\d+) \|", text, re.M)}
 
 
-def benchmark_files() -> list[Path]:
-    """Classic Cassandra-format benchmarks under :data:`MAX_STATES` states (SOURCES.md sizes)."""
-    files = shared_models("*.pomdp") + shared_models("*.POMDP")
+def benchmark_files(patterns: tuple[str, ...] = ("*.pomdp", "*.POMDP")) -> list[Path]:
+    """Classic benchmarks under :data:`MAX_STATES` states (SOURCES.md sizes), Cassandra-format
+    unless other ``patterns`` are given (``("*.pomdpx",)``)."""
+    files = [p for pattern in patterns for p in shared_models(pattern)]
     if not files:
         return []
     sizes = _listed_states()
