@@ -11,7 +11,10 @@ What is written (``NAME_domain.rddl`` and ``NAME_instance.rddl`` beside it):
 * the numbers as ``non-fluent`` tables in the instance file, e.g. ``TRANS_x(y, act, x)``
   over only the parents the table really depends on (found by
   :func:`compiler.export.factoring.drop_independent_axes`), and CPFs
-  ``x' = Discrete(x_t, @v : TRANS_x(y, act, @v), ...)``;
+  ``x' = Discrete(x_t, @v : TRANS_x(y, act, @v), ...)``; a joint table is written either so
+  (dense, ``|S| |A| |S|`` ground entries) or, when cheaper for pyRDDLGym, by the non-zeros of
+  each row (sparse, ``2 K |S| |A|``): the encodings and the cost model that picks one are in
+  :mod:`compiler.export.rddl_sparse`; each table's most frequent value is its default;
 * ``reward = REWARD(parents, act)``, ``discount`` and ``horizon`` in the instance.
 
 RDDL's ``init-state`` is deterministic. A point ``b0`` becomes the fluents' defaults; any
@@ -34,12 +37,14 @@ Examples
 domain valve {
 >>> [f.name for f in export.states], export.action.values, export.started
 (['state'], ('wait', 'repair'), True)
+>>> export.encodings
+{'state': 'dense', 'sensor': 'dense'}
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -52,7 +57,8 @@ from ..space import FactoredSpace
 from .factoring import factors, indicators, marginals
 from .lexical import RDDL_NAMES, positional
 from .preflight import normalised
-from .rddl_tables import Cpf, Fluent, Table, conditional, dense_table, joint_conditional
+from .rddl_sparse import ENCODINGS, SparseCpf, joint_cpf
+from .rddl_tables import Cpf, Fluent, Table, conditional, dense_table
 
 DEFAULT_HORIZON = 100
 DOMAIN_SUFFIX = "_domain.rddl"
@@ -80,6 +86,11 @@ class RddlExport:
         The action fluent; ``action.values[a]`` names model action ``a``.
     started : bool
         True if a ``started`` flag samples b0 on a first, reward-free step.
+    encodings : dict of str to str
+        Per CPF child (fluent name): ``'factored'`` (per-variable table), ``'dense'`` or
+        ``'sparse'`` (joint table, see :mod:`compiler.export.rddl_sparse`).
+    ground_entries : int
+        Ground non-fluent entries pyRDDLGym builds for all tables (its compile cost).
     """
 
     domain: str
@@ -90,6 +101,8 @@ class RddlExport:
     observation_space: FactoredSpace
     action: Fluent
     started: bool
+    encodings: dict[str, str]
+    ground_entries: int
 
     def action_dict(self, action: int) -> dict[str, str]:
         """The pyRDDLGym action for model action ``action`` (``{'act': 'listen'}``)."""
@@ -168,7 +181,7 @@ def _per_variable(
     return per_matrix
 
 
-def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
+def build(model: Model, *, horizon: int = DEFAULT_HORIZON, encoding: str = "auto") -> RddlExport:
     """Translate ``model`` into RDDL domain and instance texts.
 
     Parameters
@@ -177,6 +190,10 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
         A well-formed model (checked first).
     horizon : int
         The instance's ``horizon`` (pyRDDLGym truncates episodes there).
+    encoding : {'auto', 'dense', 'sparse'}
+        How joint (unfactorable) transition and observation tables are written;
+        ``'auto'`` picks the cheaper per table (:func:`compiler.export.rddl_sparse.choose`).
+        Per-variable tables of a factored model are always dense.
 
     Returns
     -------
@@ -186,6 +203,8 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     ------
     compiler.errors.ValidationError
         If a row of T or O is not a distribution.
+    ValueError
+        If ``encoding`` is not one of the three.
 
     Examples
     --------
@@ -198,6 +217,8 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     >>> "state = @l;" in e.instance, e.started
     (True, False)
     """
+    if encoding not in ENCODINGS:
+        raise ValueError(f"encoding must be one of {ENCODINGS}, got {encoding!r}")
     model = normalised(model, "rddl")
     names = _Names()
     point = np.flatnonzero(model.b0 > 0)
@@ -225,16 +246,38 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
     now = [f.name for f in states] + [action.name]
     primed = [f.name + "'" for f in states] + [action.name]
 
-    def cpfs(prefix, fluents, marginals, tables, reads) -> list[Cpf]:
+    encodings: dict[str, str] = {}
+
+    def slot_type(child: Fluent) -> Callable[[int], Fluent]:
+        def declare(k: int) -> Fluent:
+            ident = names.identifier(f"{child.name}_slot")
+            return names.fluent(ident, [f"k{i + 1}" for i in range(k)])
+
+        return declare
+
+    def cpfs(prefix, fluents, marginals, tables, reads) -> list[Cpf | SparseCpf]:
         """One CPF per fluent: per-variable tables where they factor, else the joint."""
-        out: list[Cpf] = []
+        out: list[Cpf | SparseCpf] = []
         for i, fluent in enumerate(fluents):
             name = names.identifier(f"{prefix}_{fluent.name}")
             if marginals is not None:
                 rows = [m[i] for m in marginals]
                 out.append(conditional(name, rows, state_space, parents, reads, fluent))
+                encodings[fluent.name] = "factored"
             else:
-                out.append(joint_conditional(name, tables, state_space, parents, reads, fluent))
+                out.append(
+                    joint_cpf(
+                        name,
+                        tables,
+                        state_space,
+                        parents,
+                        reads,
+                        fluent,
+                        slot_type(fluent),
+                        encoding,
+                    )
+                )
+                encodings[fluent.name] = out[-1].encoding
         return out
 
     transition_cpfs = cpfs("TRANS", states, t_margs, model.T, now)
@@ -285,6 +328,8 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON) -> RddlExport:
         obs_space,
         action,
         started,
+        encodings,
+        sum(t.groundings for t in pieces.tables),
     )
 
 
@@ -297,8 +342,8 @@ class _Pieces:
     states: list[Fluent]
     action: Fluent
     observations: list[Fluent]
-    transitions: list[Cpf]
-    sensing: list[Cpf]
+    transitions: list[Cpf | SparseCpf]
+    sensing: list[Cpf | SparseCpf]
     reward: Table
     reward_call: str
     inits: list[Table]  # empty for a point b0
@@ -310,14 +355,19 @@ class _Pieces:
 
     @property
     def tables(self) -> list[Table]:
-        return [c.table for c in self.transitions + self.sensing] + [self.reward, *self.inits]
+        cpf_tables = [t for c in self.transitions + self.sensing for t in c.tables]
+        return cpf_tables + [self.reward, *self.inits]
+
+    @property
+    def slot_types(self) -> list[Fluent]:
+        return [t for c in self.transitions + self.sensing for t in c.types]
 
 
 def _domain_text(p: _Pieces) -> str:
     out = [f"// {p.comment}", f"domain {p.name} {{"]
     out.append("  requirements = { partially-observed, multivalued };")
     out.append("  types {")
-    for f in (*p.states, p.action, *p.observations):
+    for f in (*p.states, p.action, *p.observations, *p.slot_types):
         out.append(f"    {f.type_name} : {{{', '.join('@' + v for v in f.values)}}};")
     out.append("  };")
     out.append("  pvariables {")
@@ -335,13 +385,13 @@ def _domain_text(p: _Pieces) -> str:
     if p.flag:
         out += [f"    {p.first} = ~{p.flag};", f"    {p.flag}' = true;"]
     for cpf, init in zip(p.transitions, p.inits or [None] * len(p.states), strict=True):
-        dynamics = cpf.discrete()
+        dynamics = cpf.expression()
         if init is not None:
             start = Cpf(init, [], [], cpf.child).discrete()
             dynamics = f"if (~{p.flag}) then {start}\n      else {dynamics}"
         out.append(f"    {cpf.child.name}' = {dynamics};")
     for cpf in p.sensing:
-        sensing = cpf.discrete()
+        sensing = cpf.expression()
         if p.flag:
             sensing = f"if ({p.first}) then {cpf.child.value(0)}\n      else {sensing}"
         out.append(f"    {cpf.child.name} = {sensing};")
@@ -383,7 +433,11 @@ def instance_path(domain_path: str | os.PathLike[str]) -> Path:
 
 
 def write(
-    model: Model, path: str | os.PathLike[str], *, horizon: int = DEFAULT_HORIZON
+    model: Model,
+    path: str | os.PathLike[str],
+    *,
+    horizon: int = DEFAULT_HORIZON,
+    encoding: str = "auto",
 ) -> RddlExport:
     """Write ``NAME_domain.rddl`` at ``path`` and ``NAME_instance.rddl`` beside it, atomically.
 
@@ -395,6 +449,8 @@ def write(
         The domain file; the instance file's name is :func:`instance_path` of it.
     horizon : int
         The instance's horizon.
+    encoding : {'auto', 'dense', 'sparse'}
+        As in :func:`build`.
 
     Returns
     -------
@@ -413,7 +469,7 @@ def write(
     >>> sorted(p.name for p in out.parent.iterdir())
     ['t_domain.rddl', 't_instance.rddl']
     """
-    export = build(model, horizon=horizon)
+    export = build(model, horizon=horizon, encoding=encoding)
     with atomic_text(path) as handle:
         handle.write(export.domain)
     with atomic_text(instance_path(path)) as handle:

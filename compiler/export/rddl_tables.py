@@ -1,19 +1,25 @@
 """Non-fluent tables and ``Discrete`` CPFs, the building blocks of the RDDL export.
 
-A :class:`Table` is a non-fluent such as ``TRANS_x(y_t, act_t, x_t)`` with its non-zero
-entries; a :class:`Cpf` turns a table into ``Discrete(x_t, @v : TRANS_x(y, act, @v), ...)``.
-Tables come from dense per-action arrays (:func:`conditional`, which drops the parents the
-table does not depend on) or, for joint tables too big to densify, straight from the
-sparse matrices (:func:`joint_conditional`).
+A :class:`Table` is a non-fluent such as ``TRANS_x(y_t, act_t, x_t)`` with its entries that
+differ from its default; a :class:`Cpf` turns a table into
+``Discrete(x_t, @v : TRANS_x(y, act, @v), ...)``. Tables come from dense per-action arrays
+(:func:`conditional`, which drops the parents the table does not depend on) or, for joint
+tables too big to densify, straight from the sparse matrices (:func:`joint_conditional`).
+
+pyRDDLGym parses every written entry (about 0.1 ms each), so a table built from a dense
+array takes the value it holds most often as its default and writes only the other entries
+(RockSample's rewards are mostly 0, TagAvoid's mostly -1).
 
 Examples
 --------
 >>> x = Fluent("x", "x_t", ("a", "b"))
->>> table, kept = dense_table("P", np.array([[0.25, 0.75], [0.25, 0.75]]), [x], x)
+>>> table, kept = dense_table("P", np.array([[0.0, 1.0], [0.0, 1.0]]), [x], x)
 >>> kept, table.declaration(), table.entries()
-([], 'P(x_t) : { non-fluent, real, default = 0.0 };', ['    P(@a) = 0.25;', '    P(@b) = 0.75;'])
+([], 'P(x_t) : { non-fluent, real, default = 0.0 };', ['    P(@b) = 1.0;'])
 >>> Cpf(table, kept, ["x"], x).discrete()
 'Discrete(x_t, @a : P(@a), @b : P(@b))'
+>>> dense_table("R", np.array([[-1.0, -1.0], [-1.0, 5.0]]), [x, x], None)[0].entries()
+['    R(@b, @b) = 5.0;']
 """
 
 from __future__ import annotations
@@ -47,20 +53,45 @@ class Fluent:
 
 
 class Table:
-    """A non-fluent table: name, parameter fluents and non-zero entries."""
+    """A non-fluent table: name, parameter fluents and the entries that differ from the default.
+
+    ``values_of`` makes the table enum-valued: its values (and ``default``) are then indices
+    of that fluent's values, written as ``@value``; otherwise they are reals.
+    """
 
     def __init__(
-        self, name: str, params: list[Fluent], index: list[np.ndarray], values: Sequence[float]
+        self,
+        name: str,
+        params: list[Fluent],
+        index: list[np.ndarray],
+        values: Sequence[float],
+        *,
+        default: float = 0.0,
+        values_of: Fluent | None = None,
     ):
         self.name = name
         self.params = params
         self.index = index
         self.values = np.asarray(values, dtype=np.float64)
+        self.default = default
+        self.values_of = values_of
+
+    @property
+    def groundings(self) -> int:
+        """How many ground entries pyRDDLGym builds for this table (the product of its
+        parameters' sizes), whatever the number of written entries."""
+        return int(np.prod([len(p.values) for p in self.params], dtype=np.int64))
+
+    def literal(self, value: float) -> str:
+        if self.values_of is not None:
+            return self.values_of.value(int(value))
+        return positional(value)
 
     def declaration(self) -> str:
         types = ", ".join(p.type_name for p in self.params)
         head = f"{self.name}({types})" if self.params else self.name
-        return f"{head} : {{ non-fluent, real, default = 0.0 }};"
+        kind = self.values_of.type_name if self.values_of is not None else "real"
+        return f"{head} : {{ non-fluent, {kind}, default = {self.literal(self.default)} }};"
 
     def call(self, args: Sequence[str]) -> str:
         return f"{self.name}({', '.join(args)})" if args else self.name
@@ -72,20 +103,63 @@ class Table:
         lines = []
         for k, value in enumerate(self.values.tolist()):
             args = [columns[j][int(self.index[j][k])] for j in range(len(self.params))]
-            lines.append(f"    {self.call(args)} = {positional(value)};")
+            lines.append(f"    {self.call(args)} = {self.literal(value)};")
         return lines
 
 
+def most_frequent(array: np.ndarray) -> float:
+    """The value ``array`` holds most often (0.0 unless another value is strictly more
+    frequent), the default that leaves the fewest entries to write.
+
+    Examples
+    --------
+    >>> most_frequent(np.array([1.0, 1.0, 0.0])), most_frequent(np.array([2.0, 0.0]))
+    (1.0, 0.0)
+    """
+    nonzero = array[array != 0]
+    if not nonzero.size:
+        return 0.0
+    values, counts = np.unique(nonzero, return_counts=True)
+    best = int(np.argmax(counts))
+    return float(values[best]) if counts[best] > array.size - nonzero.size else 0.0
+
+
 def dense_table(
-    name: str, table: np.ndarray, parents: list[Fluent], child: Fluent | None
+    name: str,
+    table: np.ndarray,
+    parents: list[Fluent],
+    child: Fluent | None,
+    *,
+    values_of: Fluent | None = None,
 ) -> tuple[Table, list[int]]:
-    """A table over ``parents`` (+ ``child``) with the independent parents dropped."""
+    """A table over ``parents`` (+ ``child``) with the independent parents dropped.
+
+    Its default is the most frequent value; only the other entries are written.
+    ``values_of`` as in :class:`Table`.
+    """
     kept, reduced = drop_independent_axes(table, len(parents))
     params = [parents[i] for i in kept] + ([child] if child is not None else [])
     if reduced.ndim == 0:  # a constant: one parameterless entry (or none if zero)
-        return Table(name, [], [], [float(reduced)] if reduced else []), kept
-    index = list(np.nonzero(reduced))
-    return Table(name, params, index, reduced[tuple(index)]), kept
+        values = [float(reduced)] if reduced else []
+        return Table(name, [], [], values, values_of=values_of), kept
+    return array_table(name, reduced, params, values_of=values_of), kept
+
+
+def array_table(
+    name: str, array: np.ndarray, params: list[Fluent], *, values_of: Fluent | None = None
+) -> Table:
+    """The table ``name(params)`` holding ``array`` (one axis per parameter), whose default
+    is its most frequent value.
+
+    Examples
+    --------
+    >>> x = Fluent("x", "x_t", ("a", "b"))
+    >>> array_table("NEXT", np.array([1, 1]), [x], values_of=x).declaration()
+    'NEXT(x_t) : { non-fluent, x_t, default = @b };'
+    """
+    default = most_frequent(array)
+    index = list(np.nonzero(array != default))
+    return Table(name, params, index, array[tuple(index)], default=default, values_of=values_of)
 
 
 def sparse_table(
@@ -111,10 +185,27 @@ def sparse_table(
 class Cpf:
     """One conditional table turned into a ``Discrete`` CPF over a child fluent."""
 
+    #: how the CPF is encoded (reported by the exporter)
+    encoding = "dense"
+
     def __init__(self, table: Table, kept: list[int], parents_args: list[str], child: Fluent):
         self.table = table
         self.args = [parents_args[i] for i in kept]
         self.child = child
+
+    @property
+    def tables(self) -> list[Table]:
+        """The non-fluent tables the CPF reads."""
+        return [self.table]
+
+    @property
+    def types(self) -> list[Fluent]:
+        """Enum types the CPF needs beyond its fluents' own (none)."""
+        return []
+
+    def expression(self) -> str:
+        """The CPF's right-hand side."""
+        return self.discrete()
 
     def discrete(self) -> str:
         cases = ", ".join(

@@ -1,6 +1,8 @@
-"""RDDL export: pyRDDLGym parses and compiles the domain and instance, builds a POMDP
-environment and steps every action; factored models keep per-variable CPFs with their true
-parents; the b0 ``started`` step is reward-free and uninformative."""
+"""RDDL export: pyRDDLGym parses and compiles the domain and instance of every bundled scenario
+and every classic benchmark under 5,000 states, builds a POMDP environment and steps every
+action; the exporter's count of ground entries is pyRDDLGym's own; factored models keep
+per-variable CPFs with their true parents, flat ones get the cheaper of the dense and sparse
+joint encodings; the b0 ``started`` step is reward-free and uninformative."""
 
 from __future__ import annotations
 
@@ -25,14 +27,9 @@ from tests.compiler.export.export_cases import (
 
 pyRDDLGym = pytest.importorskip("pyRDDLGym", reason="pyRDDLGym is not installed")
 
-#: pyRDDLGym grounds every entry of a non-fluent table, so a joint (flat) model costs
-#: |S|^2 |A| ground variables to compile; above this the compile takes many seconds and
-#: benchmarks/exports.py covers the model instead (TagAvoid, fourth, RockSample_5_5, _5_7)
-DENSE_GROUNDING_LIMIT = 1_000_000
 
-
-def make_env(model: Model, tmp_path):
-    export = rddl.write(model, tmp_path / f"{model.name}_domain.rddl")
+def make_env(model: Model, tmp_path, encoding: str = "auto"):
+    export = rddl.write(model, tmp_path / f"{model.name}_domain.rddl", encoding=encoding)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # pyRDDLGym's parser-table and renderer notices
         env = pyRDDLGym.make(
@@ -57,28 +54,38 @@ def step_every_action(model: Model, export: rddl.RddlExport, env) -> None:
         assert reward == pytest.approx(model.R[before, a])
 
 
-def grounding_size(model: Model) -> int:
-    return model.num_states**2 * model.num_actions
+def ground_non_fluents(env) -> int:
+    """How many ground non-fluent entries pyRDDLGym built."""
+    lifted = env.model
+    return sum(
+        len(groundings)
+        for name, groundings in lifted.variable_groundings.items()
+        if lifted.variable_types[name] == "non-fluent"
+    )
 
 
-MODEL_FILES = scenario_files() + [
-    p for p in benchmark_files() if grounding_size(load(p)) <= DENSE_GROUNDING_LIMIT
-]
+MODEL_FILES = scenario_files() + benchmark_files() + benchmark_files(("*.pomdpx",))
 
 
+@pytest.mark.parametrize("encoding", ["auto", "dense", "sparse"])
 @pytest.mark.parametrize("model", [tiger(), valve2()], ids=["tiger", "valve2"])
-def test_pyrddlgym_builds_a_pomdp_and_steps_every_action(model, tmp_path):
-    export, env = make_env(model, tmp_path)
+def test_pyrddlgym_builds_a_pomdp_and_steps_every_action(model, encoding, tmp_path):
+    export, env = make_env(model, tmp_path, encoding)
     step_every_action(model, export, env)
+    assert export.ground_entries == ground_non_fluents(env)
 
 
 @pytest.mark.parametrize("path", MODEL_FILES, ids=[p.name for p in MODEL_FILES])
 def test_every_scenario_and_benchmark_compiles_in_pyrddlgym(path, tmp_path):
+    """Including TagAvoid, fourth, RockSample_5_5 and _5_7, whose dense joint tables
+    (|S|^2 |A| ground entries, 123 million for RockSample_5_7) pyRDDLGym could not build
+    in test time."""
     model = load(path)
     if refused(model, rddl.write, tmp_path / "refused_domain.rddl"):
         return
     export, env = make_env(model, tmp_path)
     step_every_action(model, export, env)
+    assert export.ground_entries == ground_non_fluents(env)
 
 
 def test_factored_model_keeps_true_parents(tmp_path):

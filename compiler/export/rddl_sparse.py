@@ -1,0 +1,259 @@
+"""Sparse RDDL CPFs for joint (unfactorable) tables, and the rule that picks them.
+
+pyRDDLGym grounds every entry of every non-fluent table, so the dense joint CPF
+``state' = Discrete(state_t, @v : TRANS_state(state, act, @v), ...)`` costs ``|S| |A| |S|``
+ground entries even when each row of ``T[a]`` has one or two non-zeros (RockSample_5_7:
+123 million). The sparse encoding numbers the non-zeros of each row by *slots*
+``@k1 .. @kK`` (``K`` = most non-zeros in any row of any action) and stores two tables::
+
+    TRANS_state_VALUE(state_t, act_t, state_slot_t) : { non-fluent, state_t, default = @s };
+    TRANS_state_PROB(state_t, act_t, state_slot_t)  : { non-fluent, real, default = 0.0 };
+    state' = TRANS_state_VALUE(state, act,
+                               Discrete_{?k : state_slot_t} TRANS_state_PROB(state, act, ?k));
+
+pyRDDLGym draws the slot from the row's probabilities (checking, as for any ``Discrete``,
+that they sum to 1 with ``np.allclose``) and looks the next value up in the nested fluent.
+Slots past a row's non-zeros have probability 0. Observations work alike over the primed
+state (``OBS_obs_VALUE(state', act, Discrete_{?k : obs_slot_t} OBS_obs_PROB(state', act, ?k))``);
+no interm fluent is needed, which matters there since an interm fluent may not read a primed
+state fluent. Both constructs (enum-valued non-fluents, a ``Discrete_{?k : t}`` nested as a
+fluent's argument) are in pyRDDLGym's grammar, tracer and sampler (checked on 2.7).
+
+Cost model (:func:`costs`, per table, compared before independent parents are dropped, which
+divides both sides by the same factor): with ``R`` parent rows, ``A`` actions, ``C`` child
+values, ``K`` slots and ``nnz`` stored non-zeros,
+
+* dense:  ``R A C`` ground entries and ``nnz`` written entries,
+* sparse: ``2 R A K`` ground entries and the VALUE and PROB entries that differ from their
+  defaults (at most ``2 nnz``; each table's default is its most frequent value).
+
+Measured on pyRDDLGym 2.7, parsing one written entry costs about as much as grounding
+:data:`PARSE_WEIGHT` entries, so the cost is ``ground + PARSE_WEIGHT * written`` and the
+cheaper encoding wins (dense on ties). Factored models never get here: their per-variable
+tables are small already.
+
+Examples
+--------
+>>> import scipy.sparse as sp
+>>> from compiler.space import FactoredSpace
+>>> moves = [sp.csr_matrix(np.roll(np.eye(50), 1, axis=1))]      # one non-zero per row
+>>> choose(moves), choose([sp.csr_matrix(np.full((50, 50), 0.02))])
+('sparse', 'dense')
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..space import FactoredSpace
+from .factoring import drop_independent_axes
+from .rddl_tables import Cpf, Fluent, Table, array_table, joint_conditional
+
+#: One written (parsed) entry costs about this many ground entries in pyRDDLGym 2.7: a least
+#: squares fit of ``make()`` times of ten dense and sparse exports (RockSample_4_4, Hallway,
+#: tiger-grid, machine, sunysb) gave 1.0 us per ground entry and 37 us per written entry.
+PARSE_WEIGHT = 36
+
+ENCODINGS = ("auto", "dense", "sparse")
+
+
+@dataclass(frozen=True)
+class Slots:
+    """The non-zeros of per-action matrices, numbered per row.
+
+    Attributes
+    ----------
+    value : numpy.ndarray
+        ``(rows, actions, K)`` column index of each slot (padding slots hold the most frequent
+        column, so that they cost no written entry).
+    prob : numpy.ndarray
+        ``(rows, actions, K)`` probability of each slot (0 for padding).
+    """
+
+    value: np.ndarray
+    prob: np.ndarray
+
+    @property
+    def k(self) -> int:
+        return self.prob.shape[-1]
+
+
+def slots(mats: Sequence[sp.spmatrix]) -> Slots:
+    """Number the non-zeros of each row of each matrix (columns in increasing order).
+
+    Parameters
+    ----------
+    mats : sequence of sparse matrices
+        One ``(rows, C)`` matrix per action.
+
+    Returns
+    -------
+    Slots
+
+    Examples
+    --------
+    >>> s = slots([sp.csr_matrix([[0.0, 0.5, 0.5], [0.0, 0.0, 1.0]])])
+    >>> s.value[:, 0].tolist(), s.prob[:, 0].tolist()
+    ([[1, 2], [2, 2]], [[0.5, 0.5], [1.0, 0.0]])
+    """
+    csrs = []
+    for m in mats:
+        csr = sp.csr_matrix(m, copy=True)
+        csr.eliminate_zeros()
+        csr.sort_indices()
+        csrs.append(csr)
+    rows = csrs[0].shape[0]
+    k = max(1, max(int(np.diff(c.indptr).max(initial=0)) for c in csrs))
+    value = np.full((rows, len(csrs), k), -1, dtype=np.int64)
+    prob = np.zeros((rows, len(csrs), k))
+    for a, csr in enumerate(csrs):
+        row_of = np.repeat(np.arange(rows), np.diff(csr.indptr))
+        position = np.arange(csr.nnz) - csr.indptr[row_of]
+        value[row_of, a, position] = csr.indices
+        prob[row_of, a, position] = csr.data
+    padding = value < 0
+    if padding.any():
+        value[padding] = int(np.bincount(value[~padding]).argmax()) if (~padding).any() else 0
+    return Slots(value, prob)
+
+
+def _written(total: int, stored: np.ndarray) -> int:
+    """Entries left to write in a table of ``total`` entries whose non-zeros are ``stored``
+    once its most frequent value is the default (as :func:`~.rddl_tables.most_frequent`)."""
+    _, counts = np.unique(stored[stored != 0], return_counts=True)
+    zeros = total - int(np.count_nonzero(stored))
+    return total - max(zeros, int(counts.max(initial=0)))
+
+
+def costs(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> dict[str, int]:
+    """The cost of each encoding of one joint table (see the module docstring).
+
+    Examples
+    --------
+    >>> costs([sp.csr_matrix(np.eye(4))])     # dense 16 + 36 * 4, sparse 8 + 36 * 3
+    {'dense': 160, 'sparse': 116}
+    """
+    found = slots(mats) if found is None else found
+    rows, columns = mats[0].shape
+    total = rows * len(mats) * columns
+    stored = np.concatenate([sp.csr_matrix(m).data for m in mats])
+    dense = total + PARSE_WEIGHT * _written(total, stored)
+    written = sum(_written(a.size, a.ravel()) for a in (found.prob, found.value))
+    sparse = 2 * found.prob.size + PARSE_WEIGHT * written
+    return {"dense": dense, "sparse": sparse}
+
+
+def choose(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> str:
+    """``'sparse'`` if the sparse encoding of the table is strictly cheaper, else ``'dense'``.
+
+    Examples
+    --------
+    >>> choose([sp.csr_matrix(np.eye(3))]), choose([sp.csr_matrix(np.full((2, 2), 0.5))])
+    ('sparse', 'dense')
+    """
+    cost = costs(mats, found)
+    return "sparse" if cost["sparse"] < cost["dense"] else "dense"
+
+
+class SparseCpf:
+    """``child = VALUE(parents, Discrete_{?k : slot_t} PROB(parents, ?k))``."""
+
+    encoding = "sparse"
+
+    def __init__(
+        self, value: Table, prob: Table, args: list[str], slot: Fluent, child: Fluent
+    ) -> None:
+        self.value = value
+        self.prob = prob
+        self.args = args
+        self.slot = slot
+        self.child = child
+
+    @property
+    def tables(self) -> list[Table]:
+        return [self.value, self.prob]
+
+    @property
+    def types(self) -> list[Fluent]:
+        return [self.slot]
+
+    def expression(self) -> str:
+        draw = f"Discrete_{{?k : {self.slot.type_name}}} {self.prob.call([*self.args, '?k'])}"
+        return self.value.call([*self.args, draw])
+
+
+def sparse_cpf(
+    name: str,
+    found: Slots,
+    row_space: FactoredSpace,
+    parents: list[Fluent],
+    args: list[str],
+    child: Fluent,
+    slot: Fluent,
+) -> SparseCpf:
+    """The sparse CPF of ``child`` from its slots, with the parents it ignores dropped."""
+    actions = found.prob.shape[1]
+    both = np.stack([found.prob, found.value.astype(np.float64)], axis=-1)
+    shaped = both.reshape(*row_space.sizes, actions, found.k, 2)
+    kept, reduced = drop_independent_axes(shaped, len(parents))
+    params = [parents[i] for i in kept] + [slot]
+    value = array_table(f"{name}_VALUE", reduced[..., 1].astype(np.int64), params, values_of=child)
+    prob = array_table(f"{name}_PROB", reduced[..., 0], params)
+    return SparseCpf(value, prob, [args[i] for i in kept], slot, child)
+
+
+def joint_cpf(
+    name: str,
+    mats: Sequence[sp.csr_matrix],
+    row_space: FactoredSpace,
+    parents: list[Fluent],
+    args: list[str],
+    child: Fluent,
+    slot_type: Callable[[int], Fluent],
+    encoding: str = "auto",
+) -> Cpf | SparseCpf:
+    """The CPF of a joint ``child`` in the cheaper (or the requested) encoding.
+
+    Parameters
+    ----------
+    name : str
+        Table name (``TRANS_state``); the sparse tables add ``_VALUE`` and ``_PROB``.
+    mats : sequence of CSR matrices
+        Per action, rows = flat elements of ``row_space``, columns = the child's values.
+    row_space : FactoredSpace
+        The space the rows enumerate (one digit per parent state fluent).
+    parents : list of Fluent
+        The state fluents of ``row_space`` followed by the action fluent.
+    args : list of str
+        How the CPF reads each parent (``state`` or ``state'``, ``act``).
+    child : Fluent
+        The fluent the CPF defines.
+    slot_type : callable
+        ``slot_type(K)`` declares the slot enum of ``K`` values (only for a sparse CPF).
+    encoding : {'auto', 'dense', 'sparse'}
+        ``'auto'`` applies :func:`choose`.
+
+    Returns
+    -------
+    Cpf or SparseCpf
+
+    Examples
+    --------
+    >>> s = FactoredSpace.flat(["a", "b"]); state = Fluent("state", "state_t", ("a", "b"))
+    >>> act = Fluent("act", "act_t", ("go",)); slot = Fluent("k", "k_t", ("k1",))
+    >>> cpf = joint_cpf("T", [sp.csr_matrix(np.eye(2))], s, [state, act], ["state", "act"],
+    ...                 state, lambda k: slot, "sparse")
+    >>> cpf.expression()
+    'T_VALUE(state, Discrete_{?k : k_t} T_PROB(state, ?k))'
+    """
+    if encoding not in ENCODINGS:
+        raise ValueError(f"encoding must be one of {ENCODINGS}, got {encoding!r}")
+    found = slots(mats) if encoding != "dense" else None
+    if encoding == "dense" or (encoding == "auto" and choose(mats, found) == "dense"):
+        return joint_conditional(name, mats, row_space, parents, args, child)
+    assert found is not None
+    return sparse_cpf(name, found, row_space, parents, args, child, slot_type(found.k))
