@@ -19,18 +19,21 @@ no interm fluent is needed, which matters there since an interm fluent may not r
 state fluent. Both constructs (enum-valued non-fluents, a ``Discrete_{?k : t}`` nested as a
 fluent's argument) are in pyRDDLGym's grammar, tracer and sampler (checked on 2.7).
 
-Cost model (:func:`costs`, per table, compared before independent parents are dropped, which
-divides both sides by the same factor): with ``R`` parent rows, ``A`` actions, ``C`` child
-values, ``K`` slots and ``nnz`` stored non-zeros,
+Cost model (:func:`costs`, :class:`Cost`; per table): with ``R`` parent rows, ``A`` actions,
+``C`` child values, ``K`` slots and ``nnz`` stored non-zeros,
 
-* dense:  ``R A C`` ground entries and ``nnz`` written entries,
-* sparse: ``2 R A K`` ground entries and the VALUE and PROB entries that differ from their
-  defaults (at most ``2 nnz``; each table's default is its most frequent value).
+* dense:  ``R A C`` ground entries; written: the entries that differ from the table's most
+  frequent value (its default), at most ``nnz``;
+* sparse: ``2 R A K`` ground entries; written: the VALUE and PROB entries that differ from
+  their tables' defaults (at most ``2 nnz``).
 
-Measured on pyRDDLGym 2.7, parsing one written entry costs about as much as grounding
-:data:`PARSE_WEIGHT` entries, so the cost is ``ground + PARSE_WEIGHT * written`` and the
-cheaper encoding wins (dense on ties). Factored models never get here: their per-variable
-tables are small already.
+pyRDDLGym's ``make()`` time is about 1.0 us per ground entry plus 37 us per written (parsed)
+entry (a least-squares fit on pyRDDLGym 2.7, see :data:`PARSE_WEIGHT`), so an encoding costs
+``ground + PARSE_WEIGHT * written`` and the cheaper one wins, dense on ties. Costs are compared
+before the parents a table ignores are dropped, which divides both encodings' counts by the
+same factor. A dense table too big to densify (:data:`~.rddl_tables.DENSE_LIMIT`) writes all
+its ``nnz``; that only matters when ``dense`` is forced. Factored models never get here: their
+per-variable tables are small already.
 
 Examples
 --------
@@ -45,6 +48,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -129,22 +133,36 @@ def _written(total: int, stored: np.ndarray) -> int:
     return total - max(zeros, int(counts.max(initial=0)))
 
 
-def costs(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> dict[str, int]:
+class Cost(NamedTuple):
+    """What one encoding of a table costs pyRDDLGym: entries it grounds and entries it parses."""
+
+    ground: int
+    written: int
+
+    @property
+    def total(self) -> int:
+        """Ground entries plus :data:`PARSE_WEIGHT` per written entry."""
+        return self.ground + PARSE_WEIGHT * self.written
+
+
+def costs(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> dict[str, Cost]:
     """The cost of each encoding of one joint table (see the module docstring).
 
     Examples
     --------
-    >>> costs([sp.csr_matrix(np.eye(4))])     # dense 16 + 36 * 4, sparse 8 + 36 * 3
-    {'dense': 160, 'sparse': 116}
+    >>> c = costs([sp.csr_matrix(np.eye(4))])
+    >>> c["dense"], c["dense"].total, c["sparse"], c["sparse"].total
+    (Cost(ground=16, written=4), 160, Cost(ground=8, written=3), 116)
     """
     found = slots(mats) if found is None else found
     rows, columns = mats[0].shape
     total = rows * len(mats) * columns
     stored = np.concatenate([sp.csr_matrix(m).data for m in mats])
-    dense = total + PARSE_WEIGHT * _written(total, stored)
     written = sum(_written(a.size, a.ravel()) for a in (found.prob, found.value))
-    sparse = 2 * found.prob.size + PARSE_WEIGHT * written
-    return {"dense": dense, "sparse": sparse}
+    return {
+        "dense": Cost(total, _written(total, stored)),
+        "sparse": Cost(2 * found.prob.size, written),
+    }
 
 
 def choose(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> str:
@@ -156,7 +174,7 @@ def choose(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> str:
     ('sparse', 'dense')
     """
     cost = costs(mats, found)
-    return "sparse" if cost["sparse"] < cost["dense"] else "dense"
+    return "sparse" if cost["sparse"].total < cost["dense"].total else "dense"
 
 
 class SparseCpf:

@@ -120,10 +120,11 @@ def test_point_b0_needs_no_started_flag(tmp_path):
     assert env.state["state"] == "tiger_right"
 
 
-def test_started_step_samples_b0_silently(tmp_path):
+@pytest.mark.parametrize("encoding", ["dense", "sparse"])
+def test_started_step_samples_b0_silently(encoding, tmp_path):
     """The first step pays nothing, always emits the first observation, and draws b0."""
     model = tiger()
-    export, env = make_env(model, tmp_path)
+    export, env = make_env(model, tmp_path, encoding)
     starts = []
     for seed in range(40):
         env.reset(seed=seed)

@@ -1,6 +1,7 @@
 """Round trip: a classic benchmark exported to RDDL and simulated by pyRDDLGym with a fixed
 action sequence has the transition and observation statistics of our own sampler of the
-Model (chi-square, fixed seeds), and the b0 step draws the start belief."""
+Model (chi-square, fixed seeds), in the dense and in the sparse joint encoding, and the b0
+step draws the start belief; the two encodings of one model agree with each other too."""
 
 from __future__ import annotations
 
@@ -29,9 +30,15 @@ def classic_tiger():
     return load(path) if path.exists() else tiger()
 
 
-def rddl_counts(model, tmp_path):
+def classic_shuttle():
+    """Stochastic moves with up to three outcomes and five observations, a point b0."""
+    path = BENCHMARK_MODELS / "shuttle.95.POMDP"
+    return load(path) if path.exists() else valve2()
+
+
+def rddl_counts(model, tmp_path, encoding="auto", first_seed=0):
     """(s, a, s', o) counts and start states from pyRDDLGym runs of the exported model."""
-    export = rddl.write(model, tmp_path / f"{model.name}_domain.rddl")
+    export = rddl.write(model, tmp_path / f"{model.name}_domain.rddl", encoding=encoding)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         env = pyRDDLGym.make(
@@ -40,7 +47,7 @@ def rddl_counts(model, tmp_path):
         )
     counts, starts = Counter(), Counter()
     for episode in range(EPISODES):
-        env.reset(seed=episode)
+        env.reset(seed=first_seed + episode)
         if export.started:
             env.step(export.action_dict(0))  # the reward-free b0 step
         state = export.state_index(env.state)
@@ -70,11 +77,26 @@ def table(counts, keys):
     return np.array([counts.get(k, 0) for k in keys], dtype=float)
 
 
-@pytest.mark.parametrize("make_model", [classic_tiger, valve2], ids=["tiger.95", "valve2"])
-def test_pyrddlgym_and_our_sampler_agree(make_model, tmp_path):
+@pytest.mark.parametrize(
+    "make_model, encoding",
+    [(classic_tiger, "dense"), (classic_tiger, "sparse"), (valve2, "auto")],
+    ids=["tiger.95", "tiger.95-sparse", "valve2"],
+)
+def test_pyrddlgym_and_our_sampler_agree(make_model, encoding, tmp_path):
     model = make_model()
-    theirs, their_starts = rddl_counts(model, tmp_path)
-    ours, our_starts = own_counts(model)
+    theirs, their_starts = rddl_counts(model, tmp_path, encoding)
+    assert_same_statistics(model, theirs, their_starts, *own_counts(model))
+
+
+def test_dense_and_sparse_encodings_agree_in_pyrddlgym(tmp_path):
+    model = classic_shuttle()
+    dense = rddl_counts(model, tmp_path, "dense")
+    sparse = rddl_counts(model, tmp_path, "sparse", first_seed=50_000)
+    assert_same_statistics(model, *dense, *sparse)
+
+
+def assert_same_statistics(model, theirs, their_starts, ours, our_starts):
+    """Both samples fit the model's P(s', o | s, a) and b0, and each other."""
     n_o = model.num_observations
     for s, a in sorted({(s, a) for s, a, _, _ in theirs} | {(s, a) for s, a, _, _ in ours}):
         joint = (model.T[a][s].toarray().T * model.O[a].toarray()).ravel()  # P(s', o | s, a)
