@@ -91,6 +91,8 @@ class RddlExport:
         ``'sparse'`` (joint table, see :mod:`compiler.export.rddl_sparse`).
     ground_entries : int
         Ground non-fluent entries pyRDDLGym builds for all tables (its compile cost).
+    written_entries : int
+        Non-fluent entries written to the instance (its parse cost).
     """
 
     domain: str
@@ -103,6 +105,7 @@ class RddlExport:
     started: bool
     encodings: dict[str, str]
     ground_entries: int
+    written_entries: int
 
     def action_dict(self, action: int) -> dict[str, str]:
         """The pyRDDLGym action for model action ``action`` (``{'act': 'listen'}``)."""
@@ -330,6 +333,7 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON, encoding: str = "auto
         started,
         encodings,
         sum(t.groundings for t in pieces.tables),
+        sum(len(t.values) for t in pieces.tables),
     )
 
 

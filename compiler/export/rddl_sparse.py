@@ -27,8 +27,8 @@ Cost model (:func:`costs`, :class:`Cost`; per table): with ``R`` parent rows, ``
 * sparse: ``2 R A K`` ground entries; written: the VALUE and PROB entries that differ from
   their tables' defaults (at most ``2 nnz``).
 
-pyRDDLGym's ``make()`` time is about 1.0 us per ground entry plus 37 us per written (parsed)
-entry (a least-squares fit on pyRDDLGym 2.7, see :data:`PARSE_WEIGHT`), so an encoding costs
+pyRDDLGym's ``make()`` time is about 1 us per ground entry plus 38 us per written (parsed)
+entry (least-squares fits on pyRDDLGym 2.7, see :data:`PARSE_WEIGHT`), so an encoding costs
 ``ground + PARSE_WEIGHT * written`` and the cheaper one wins, dense on ties. Costs are compared
 before the parents a table ignores are dropped, which divides both encodings' counts by the
 same factor. A dense table too big to densify (:data:`~.rddl_tables.DENSE_LIMIT`) writes all
@@ -57,10 +57,11 @@ from ..space import FactoredSpace
 from .factoring import drop_independent_axes
 from .rddl_tables import Cpf, Fluent, Table, array_table, joint_conditional
 
-#: One written (parsed) entry costs about this many ground entries in pyRDDLGym 2.7: a least
-#: squares fit of ``make()`` times of ten dense and sparse exports (RockSample_4_4, Hallway,
-#: tiger-grid, machine, sunysb) gave 1.0 us per ground entry and 37 us per written entry.
-PARSE_WEIGHT = 36
+#: One written (parsed) entry costs about this many ground entries in pyRDDLGym 2.7: least
+#: squares fits of ``make()`` CPU times of ten dense and sparse exports (RockSample_4_4,
+#: Hallway, tiger-grid, machine, sunysb; ``benchmarks/exports.py --calibrate``) gave 0.8-1.0 us
+#: per ground entry and 37-38 us per written entry (ratios 36 and 49 in two runs).
+PARSE_WEIGHT = 40
 
 ENCODINGS = ("auto", "dense", "sparse")
 
@@ -152,7 +153,7 @@ def costs(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> dict[str, 
     --------
     >>> c = costs([sp.csr_matrix(np.eye(4))])
     >>> c["dense"], c["dense"].total, c["sparse"], c["sparse"].total
-    (Cost(ground=16, written=4), 160, Cost(ground=8, written=3), 116)
+    (Cost(ground=16, written=4), 176, Cost(ground=8, written=3), 128)
     """
     found = slots(mats) if found is None else found
     rows, columns = mats[0].shape

@@ -90,6 +90,8 @@ def test_cost_model_predicts_the_tables_written(encoding):
     sizes = {"state_t": model.num_states, "act_t": model.num_actions, "state_slot_t": 1}
     ground = sum(int(np.prod([sizes[t] for t in types.split(", ")])) for _, types in declared)
     assert Cost(ground, written) == predicted
+    entries = re.findall(r"^    \w+(?:\([^)]*\))? = [^;]+;$", export.instance, re.M)
+    assert export.written_entries == len(entries)
 
 
 def test_rocksample_like_rows_are_written_sparse_and_dense_ones_dense():
