@@ -12,12 +12,13 @@ next state from ``T[a][s]``, the observation from ``O[a][s']`` and pays ``R(s, a
 * ``terminated`` is True on entering a state that is absorbing under every action with zero
   reward (what SARSOP treats as terminal); ``truncated`` only through ``max_episode_steps``.
 
-Registration: the id ``pomdpc/Model-v0`` is registered when this module is imported, so
-``gymnasium.make("compiler.gym:pomdpc/Model-v0", model="tiger.pomdp")`` works after
-``import gymnasium`` alone (Gymnasium 1.x imports the module named before the colon).
-pyproject.toml also declares :func:`register_envs` under the ``gymnasium.envs`` entry point
-group, which Gymnasium 0.26-0.29 load on ``import gymnasium`` (1.0 removed that plugin
-loader), making the plain id ``pomdpc/Model-v0`` available there.
+Registration: in an environment where pomdpc is installed (``pip install .`` or
+``pip install -e .``), ``gymnasium.make("pomdpc/Model-v0", model="tiger.pomdp")`` works after
+``import gymnasium`` alone: the start-up hook :mod:`pomdpc_gym_hook` registers the id as soon
+as Gymnasium's registry is imported, on Gymnasium 1.x (which no longer loads ``gymnasium.envs``
+entry points) as on 0.26-0.29 (which also call that hook's ``register`` as their entry point).
+Importing this module registers the id too, so ``"compiler.gym:pomdpc/Model-v0"`` works even
+from a source tree that is not installed.
 
 Examples
 --------
@@ -43,13 +44,16 @@ import os
 from typing import Any, SupportsFloat
 
 import gymnasium
+import gymnasium.envs.registration
 import numpy as np
 from gymnasium import spaces
 
+import pomdpc_gym_hook
+from pomdpc_gym_hook import ENTRY_POINT, ENV_ID
+
 from .model import Model
 
-ENV_ID = "pomdpc/Model-v0"
-ENTRY_POINT = "compiler.gym:PomdpEnv"
+__all__ = ["ENTRY_POINT", "ENV_ID", "PomdpEnv", "register_envs"]
 
 
 def _absorbing_zero_reward(model: Model) -> np.ndarray:
@@ -138,15 +142,14 @@ class PomdpEnv(gymnasium.Env[np.int64, np.int64]):
 
 
 def register_envs() -> None:
-    """Register ``pomdpc/Model-v0`` (idempotent; the ``gymnasium.envs`` entry point).
+    """Register ``pomdpc/Model-v0`` with entry point ``compiler.gym:PomdpEnv`` (idempotent).
 
     Examples
     --------
-    >>> register_envs(); ENV_ID in gymnasium.registry
-    True
+    >>> register_envs(); gymnasium.spec(ENV_ID).entry_point
+    'compiler.gym:PomdpEnv'
     """
-    if ENV_ID not in gymnasium.registry:
-        gymnasium.register(id=ENV_ID, entry_point=ENTRY_POINT)
+    pomdpc_gym_hook.register(gymnasium.envs.registration)
 
 
 register_envs()
