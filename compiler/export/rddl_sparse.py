@@ -87,6 +87,22 @@ class Slots:
         return self.prob.shape[-1]
 
 
+def _clean(mats: Sequence[sp.spmatrix]) -> list[sp.csr_matrix]:
+    """CSR copies without stored zeros, columns sorted within each row."""
+    csrs = []
+    for m in mats:
+        csr = sp.csr_matrix(m, copy=True)
+        csr.eliminate_zeros()
+        csr.sort_indices()
+        csrs.append(csr)
+    return csrs
+
+
+def _slot_count(csrs: Sequence[sp.csr_matrix]) -> int:
+    """``K``: the most non-zeros in any row of any matrix (at least 1)."""
+    return max(1, max(int(np.diff(c.indptr).max(initial=0)) for c in csrs))
+
+
 def slots(mats: Sequence[sp.spmatrix]) -> Slots:
     """Number the non-zeros of each row of each matrix (columns in increasing order).
 
@@ -105,14 +121,8 @@ def slots(mats: Sequence[sp.spmatrix]) -> Slots:
     >>> s.value[:, 0].tolist(), s.prob[:, 0].tolist()
     ([[1, 2], [2, 2]], [[0.5, 0.5], [1.0, 0.0]])
     """
-    csrs = []
-    for m in mats:
-        csr = sp.csr_matrix(m, copy=True)
-        csr.eliminate_zeros()
-        csr.sort_indices()
-        csrs.append(csr)
-    rows = csrs[0].shape[0]
-    k = max(1, max(int(np.diff(c.indptr).max(initial=0)) for c in csrs))
+    csrs = _clean(mats)
+    rows, k = csrs[0].shape[0], _slot_count(csrs)
     value = np.full((rows, len(csrs), k), -1, dtype=np.int64)
     prob = np.zeros((rows, len(csrs), k))
     for a, csr in enumerate(csrs):
@@ -146,8 +156,12 @@ class Cost(NamedTuple):
         return self.ground + PARSE_WEIGHT * self.written
 
 
-def costs(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> dict[str, Cost]:
-    """The cost of each encoding of one joint table (see the module docstring).
+def costs(mats: Sequence[sp.spmatrix]) -> dict[str, Cost]:
+    """The cost of each encoding of one joint table (see the module docstring), counted from
+    the stored non-zeros alone (without building the slots).
+
+    The sparse VALUE table holds the column of each non-zero and, in padding slots, the most
+    frequent column, its default: its written entries are the non-zeros in other columns.
 
     Examples
     --------
@@ -155,18 +169,20 @@ def costs(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> dict[str, 
     >>> c["dense"], c["dense"].total, c["sparse"], c["sparse"].total
     (Cost(ground=16, written=4), 176, Cost(ground=8, written=3), 128)
     """
-    found = slots(mats) if found is None else found
-    rows, columns = mats[0].shape
-    total = rows * len(mats) * columns
-    stored = np.concatenate([sp.csr_matrix(m).data for m in mats])
-    written = sum(_written(a.size, a.ravel()) for a in (found.prob, found.value))
+    csrs = _clean(mats)
+    rows, columns = csrs[0].shape
+    total = rows * len(csrs) * columns
+    slot_total = rows * len(csrs) * _slot_count(csrs)
+    stored = np.concatenate([c.data for c in csrs])
+    columns_used = np.bincount(np.concatenate([c.indices for c in csrs]), minlength=1)
+    value_written = stored.size - int(columns_used.max())
     return {
         "dense": Cost(total, _written(total, stored)),
-        "sparse": Cost(2 * found.prob.size, written),
+        "sparse": Cost(2 * slot_total, _written(slot_total, stored) + value_written),
     }
 
 
-def choose(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> str:
+def choose(mats: Sequence[sp.spmatrix]) -> str:
     """``'sparse'`` if the sparse encoding of the table is strictly cheaper, else ``'dense'``.
 
     Examples
@@ -174,7 +190,7 @@ def choose(mats: Sequence[sp.spmatrix], found: Slots | None = None) -> str:
     >>> choose([sp.csr_matrix(np.eye(3))]), choose([sp.csr_matrix(np.full((2, 2), 0.5))])
     ('sparse', 'dense')
     """
-    cost = costs(mats, found)
+    cost = costs(mats)
     return "sparse" if cost["sparse"].total < cost["dense"].total else "dense"
 
 
@@ -271,8 +287,7 @@ def joint_cpf(
     """
     if encoding not in ENCODINGS:
         raise ValueError(f"encoding must be one of {ENCODINGS}, got {encoding!r}")
-    found = slots(mats) if encoding != "dense" else None
-    if encoding == "dense" or (encoding == "auto" and choose(mats, found) == "dense"):
+    if encoding == "dense" or (encoding == "auto" and choose(mats) == "dense"):
         return joint_conditional(name, mats, row_space, parents, args, child)
-    assert found is not None
+    found = slots(mats)
     return sparse_cpf(name, found, row_space, parents, args, child, slot_type(found.k))

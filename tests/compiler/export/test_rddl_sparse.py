@@ -11,11 +11,12 @@ import warnings
 import numpy as np
 import pytest
 import scipy.sparse as sp
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from compiler.export import rddl
-from compiler.export.rddl_sparse import Cost, choose, costs, slots
+from compiler.export.rddl_sparse import Cost, choose, costs, joint_cpf, slots
+from compiler.export.rddl_tables import Fluent
 from compiler.model import Model
 from compiler.space import FactoredSpace
 from tests.compiler.export.export_cases import load, tiger, valve2
@@ -42,6 +43,33 @@ def test_slots_hold_exactly_the_non_zeros_of_each_row(rows, columns, actions, se
         assert np.array_equal(rebuilt, matrix.toarray())
         filled = (found.prob[:, a] > 0).sum(axis=1)
         assert np.array_equal(filled, np.diff(matrix.indptr))  # padding has probability 0
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(2, 6), st.integers(2, 6), st.integers(1, 3), st.integers(0, 2**31))
+def test_costs_count_the_entries_of_the_tables_each_encoding_builds(rows, columns, actions, seed):
+    rng = np.random.default_rng(seed)
+    mats = [random_stochastic(rng, rows, columns) for _ in range(actions)]
+    row_space = FactoredSpace.flat([f"s{i}" for i in range(rows)])
+    state = Fluent("state", "state_t", tuple(row_space.names()))
+    child = Fluent("child", "child_t", tuple(f"c{i}" for i in range(columns)))
+    act = Fluent("act", "act_t", tuple(f"a{i}" for i in range(actions)))
+    slot = Fluent("slot", "slot_t", tuple(f"k{i + 1}" for i in range(columns)))
+    predicted = costs(mats)
+    for encoding in ("dense", "sparse"):
+        cpf = joint_cpf(
+            "T",
+            mats,
+            row_space,
+            [state, act],
+            ["state", "act"],
+            child,
+            lambda k: Fluent("slot", "slot_t", slot.values[:k]),
+            encoding,
+        )
+        assume(len(cpf.args) == 2)  # counted before parents are dropped: none may be
+        built = Cost(sum(t.groundings for t in cpf.tables), sum(len(t.values) for t in cpf.tables))
+        assert built == predicted[encoding]
 
 
 def ring(n: int = 120) -> Model:
