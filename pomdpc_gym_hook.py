@@ -173,7 +173,7 @@ class _CallbackLoader:
 
             warnings.warn(
                 f"pomdpc_gym_hook: {self.callback.__name__}() after importing {module.__name__}"
-                f" failed ({type(error).__name__}: {error}); {ENV_ID} is not registered",
+                f" failed ({type(error).__name__}: {error})",
                 RuntimeWarning,
                 stacklevel=2,
             )
