@@ -44,7 +44,7 @@ domain valve {
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -58,7 +58,7 @@ from .factoring import factors, indicators, marginals
 from .lexical import RDDL_NAMES, positional
 from .preflight import normalised
 from .rddl_sparse import ENCODINGS, SparseCpf, joint_cpf
-from .rddl_tables import Cpf, Fluent, Table, conditional, dense_table
+from .rddl_tables import Cpf, Fluent, Names, Table, conditional, dense_table
 
 DEFAULT_HORIZON = 100
 DOMAIN_SUFFIX = "_domain.rddl"
@@ -127,31 +127,12 @@ class RddlExport:
         return int(space.encode(digits))
 
 
-class _Names:
-    """The one namespace of an export: pyRDDLGym cannot tell an object (enum value) from a
-    pvariable of the same name, so identifiers and values must all differ."""
-
-    def __init__(self) -> None:
-        self.taken: set[str] = set()
-
-    def identifier(self, name: str) -> str:
-        return RDDL_NAMES.unique([name], self.taken)[0]
-
-    def fluent(self, ident: str, values: Sequence[str]) -> Fluent:
-        """The fluent ``ident`` (already reserved) with its type and values."""
-        type_name = self.identifier(ident + "_t")
-        legal = [RDDL_NAMES.legal(v) for v in values]
-        # a value that is already a name gets its fluent's name in front
-        prefixed = [f"{ident}_{v}" if v in self.taken else v for v in legal]
-        return Fluent(ident, type_name, tuple(RDDL_NAMES.unique(prefixed, self.taken)))
-
-
 def _variable_name(space: FactoredSpace, default: str) -> str:
     return space.variables[0].name if space.is_flat else default
 
 
 def _fluent_names(
-    names: _Names, space: FactoredSpace, factored: bool, joint: str
+    names: Names, space: FactoredSpace, factored: bool, joint: str
 ) -> list[tuple[str, Sequence[str]]]:
     """Reserve the fluent identifiers of a space; return them with their values."""
     if factored:
@@ -223,7 +204,7 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON, encoding: str = "auto
     if encoding not in ENCODINGS:
         raise ValueError(f"encoding must be one of {ENCODINGS}, got {encoding!r}")
     model = normalised(model, "rddl")
-    names = _Names()
+    names = Names()
     point = np.flatnonzero(model.b0 > 0)
     started = point.size != 1
     flag = names.identifier("started") if started else ""
@@ -251,13 +232,6 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON, encoding: str = "auto
 
     encodings: dict[str, str] = {}
 
-    def slot_type(child: Fluent) -> Callable[[int], Fluent]:
-        def declare(k: int) -> Fluent:
-            ident = names.identifier(f"{child.name}_slot")
-            return names.fluent(ident, [f"k{i + 1}" for i in range(k)])
-
-        return declare
-
     def cpfs(prefix, fluents, marginals, tables, reads) -> list[Cpf | SparseCpf]:
         """One CPF per fluent: per-variable tables where they factor, else the joint."""
         out: list[Cpf | SparseCpf] = []
@@ -276,7 +250,7 @@ def build(model: Model, *, horizon: int = DEFAULT_HORIZON, encoding: str = "auto
                         parents,
                         reads,
                         fluent,
-                        slot_type(fluent),
+                        names,
                         encoding,
                     )
                 )

@@ -46,7 +46,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -55,7 +55,7 @@ import scipy.sparse as sp
 
 from ..space import FactoredSpace
 from .factoring import drop_independent_axes
-from .rddl_tables import Cpf, Fluent, Table, array_table, joint_conditional
+from .rddl_tables import Cpf, Fluent, Names, Table, array_table, joint_conditional
 
 #: One written (parsed) entry costs about this many ground entries in pyRDDLGym 2.7: least
 #: squares fits of ``make()`` CPU times of ten dense and sparse exports (RockSample_4_4,
@@ -222,7 +222,7 @@ class SparseCpf:
 
 
 def sparse_cpf(
-    name: str,
+    table_names: tuple[str, str],
     found: Slots,
     row_space: FactoredSpace,
     parents: list[Fluent],
@@ -230,14 +230,16 @@ def sparse_cpf(
     child: Fluent,
     slot: Fluent,
 ) -> SparseCpf:
-    """The sparse CPF of ``child`` from its slots, with the parents it ignores dropped."""
+    """The sparse CPF of ``child`` from its slots, with the parents it ignores dropped;
+    ``table_names`` are those of its VALUE and PROB tables."""
     actions = found.prob.shape[1]
     both = np.stack([found.prob, found.value.astype(np.float64)], axis=-1)
     shaped = both.reshape(*row_space.sizes, actions, found.k, 2)
     kept, reduced = drop_independent_axes(shaped, len(parents))
     params = [parents[i] for i in kept] + [slot]
-    value = array_table(f"{name}_VALUE", reduced[..., 1].astype(np.int64), params, values_of=child)
-    prob = array_table(f"{name}_PROB", reduced[..., 0], params)
+    value_name, prob_name = table_names
+    value = array_table(value_name, reduced[..., 1].astype(np.int64), params, values_of=child)
+    prob = array_table(prob_name, reduced[..., 0], params)
     return SparseCpf(value, prob, [args[i] for i in kept], slot, child)
 
 
@@ -248,7 +250,7 @@ def joint_cpf(
     parents: list[Fluent],
     args: list[str],
     child: Fluent,
-    slot_type: Callable[[int], Fluent],
+    names: Names,
     encoding: str = "auto",
 ) -> Cpf | SparseCpf:
     """The CPF of a joint ``child`` in the cheaper (or the requested) encoding.
@@ -267,8 +269,8 @@ def joint_cpf(
         How the CPF reads each parent (``state`` or ``state'``, ``act``).
     child : Fluent
         The fluent the CPF defines.
-    slot_type : callable
-        ``slot_type(K)`` declares the slot enum of ``K`` values (only for a sparse CPF).
+    names : Names
+        The export's namespace, where a sparse CPF reserves its table and slot names.
     encoding : {'auto', 'dense', 'sparse'}
         ``'auto'`` applies :func:`choose`.
 
@@ -279,15 +281,18 @@ def joint_cpf(
     Examples
     --------
     >>> s = FactoredSpace.flat(["a", "b"]); state = Fluent("state", "state_t", ("a", "b"))
-    >>> act = Fluent("act", "act_t", ("go",)); slot = Fluent("k", "k_t", ("k1",))
+    >>> act = Fluent("act", "act_t", ("go",))
     >>> cpf = joint_cpf("T", [sp.csr_matrix(np.eye(2))], s, [state, act], ["state", "act"],
-    ...                 state, lambda k: slot, "sparse")
+    ...                 state, Names(), "sparse")
     >>> cpf.expression()
-    'T_VALUE(state, Discrete_{?k : k_t} T_PROB(state, ?k))'
+    'T_VALUE(state, Discrete_{?k : state_slot_t} T_PROB(state, ?k))'
     """
     if encoding not in ENCODINGS:
         raise ValueError(f"encoding must be one of {ENCODINGS}, got {encoding!r}")
     if encoding == "dense" or (encoding == "auto" and choose(mats) == "dense"):
         return joint_conditional(name, mats, row_space, parents, args, child)
     found = slots(mats)
-    return sparse_cpf(name, found, row_space, parents, args, child, slot_type(found.k))
+    slot_names = [f"k{i + 1}" for i in range(found.k)]
+    slot = names.fluent(names.identifier(f"{child.name}_slot"), slot_names)
+    tables = (names.identifier(f"{name}_VALUE"), names.identifier(f"{name}_PROB"))
+    return sparse_cpf(tables, found, row_space, parents, args, child, slot)

@@ -32,7 +32,7 @@ import scipy.sparse as sp
 
 from ..space import FactoredSpace
 from .factoring import drop_independent_axes
-from .lexical import positional
+from .lexical import RDDL_NAMES, positional
 
 #: Largest dense table (entries) built to look for independent parents; bigger joint tables
 #: are written from the sparse matrices with every parent kept.
@@ -50,6 +50,33 @@ class Fluent:
     def value(self, index: int) -> str:
         """The ``@value`` literal of value ``index``."""
         return "@" + self.values[index]
+
+
+class Names:
+    """The one namespace of an export: pyRDDLGym cannot tell an object (enum value) from a
+    pvariable of the same name, so identifiers and values must all differ.
+
+    Examples
+    --------
+    >>> names = Names()
+    >>> names.identifier("state"), names.fluent(names.identifier("obs"), ["state", "x-1"])
+    ('state', Fluent(name='obs', type_name='obs_t', values=('obs_state', 'x_1')))
+    """
+
+    def __init__(self) -> None:
+        self.taken: set[str] = set()
+
+    def identifier(self, name: str) -> str:
+        """Reserve a legal identifier for ``name`` (suffixed if taken)."""
+        return RDDL_NAMES.unique([name], self.taken)[0]
+
+    def fluent(self, ident: str, values: Sequence[str]) -> Fluent:
+        """The fluent ``ident`` (already reserved) with its type and values."""
+        type_name = self.identifier(ident + "_t")
+        legal = [RDDL_NAMES.legal(v) for v in values]
+        # a value that is already a name gets its fluent's name in front
+        prefixed = [f"{ident}_{v}" if v in self.taken else v for v in legal]
+        return Fluent(ident, type_name, tuple(RDDL_NAMES.unique(prefixed, self.taken)))
 
 
 class Table:

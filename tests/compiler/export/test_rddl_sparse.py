@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from compiler.export import rddl
 from compiler.export.rddl_sparse import Cost, choose, costs, joint_cpf, slots
-from compiler.export.rddl_tables import Fluent
+from compiler.export.rddl_tables import Fluent, Names
 from compiler.model import Model
 from compiler.space import FactoredSpace
 from tests.compiler.export.export_cases import load, tiger, valve2
@@ -54,7 +54,6 @@ def test_costs_count_the_entries_of_the_tables_each_encoding_builds(rows, column
     state = Fluent("state", "state_t", tuple(row_space.names()))
     child = Fluent("child", "child_t", tuple(f"c{i}" for i in range(columns)))
     act = Fluent("act", "act_t", tuple(f"a{i}" for i in range(actions)))
-    slot = Fluent("slot", "slot_t", tuple(f"k{i + 1}" for i in range(columns)))
     predicted = costs(mats)
     for encoding in ("dense", "sparse"):
         cpf = joint_cpf(
@@ -64,7 +63,7 @@ def test_costs_count_the_entries_of_the_tables_each_encoding_builds(rows, column
             [state, act],
             ["state", "act"],
             child,
-            lambda k: Fluent("slot", "slot_t", slot.values[:k]),
+            Names(),
             encoding,
         )
         assume(len(cpf.args) == 2)  # counted before parents are dropped: none may be
@@ -171,8 +170,8 @@ def make(export: rddl.RddlExport, folder):
         return pyRDDLGym.make(str(folder / "m_domain.rddl"), str(folder / "m_instance.rddl"))
 
 
-def test_slot_values_stay_unique_when_states_take_their_names(tmp_path):
-    states = FactoredSpace.flat(["k1", "k2"])
+def test_slot_and_table_names_stay_unique_when_states_take_them(tmp_path):
+    states = FactoredSpace.flat(["k1", "TRANS_state_PROB"])
     model = Model(
         states,
         FactoredSpace.flat(["go"], "act"),
@@ -186,12 +185,13 @@ def test_slot_values_stay_unique_when_states_take_their_names(tmp_path):
     )
     export = rddl.build(model, encoding="sparse")
     slot_values = re.search(r"state_slot_t : \{([^}]*)\}", export.domain)[1]
-    assert export.states[0].values == ("k1", "k2") and "@k1" not in slot_values
+    assert export.states[0].values == ("k1", "TRANS_state_PROB") and "@k1" not in slot_values
+    assert "TRANS_state_PROB_2(state_t, state_slot_t) : { non-fluent" in export.domain
     env = make(export, tmp_path)
     env.reset(seed=0)
     for _ in range(5):
         env.step(export.action_dict(0))
-        assert env.state["state"] in ("k1", "k2")
+        assert env.state["state"] in export.states[0].values
 
 
 def test_unknown_encoding_is_refused():
