@@ -362,7 +362,8 @@ def _domain_text(p: _Pieces) -> str:
     out.append("  cpfs {")
     if p.flag:
         out += [f"    {p.first} = ~{p.flag};", f"    {p.flag}' = true;"]
-    for cpf, init in zip(p.transitions, p.inits or [None] * len(p.states), strict=True):
+    inits: list[Table | None] = [*p.inits] or [None] * len(p.states)
+    for cpf, init in zip(p.transitions, inits, strict=True):
         dynamics = cpf.expression()
         if init is not None:
             start = Cpf(init, [], [], cpf.child).discrete()

@@ -91,7 +91,7 @@ class Table:
         name: str,
         params: list[Fluent],
         index: list[np.ndarray],
-        values: Sequence[float],
+        values: Sequence[float] | np.ndarray,
         *,
         default: float = 0.0,
         values_of: Fluent | None = None,
