@@ -29,6 +29,35 @@ from .kernels import SolverModel, Successors, sparse_belief
 SUCCESSOR_CACHE_FLOATS = 25_000_000
 
 
+#: A child whose normalised belief is this close (max norm) to its parent's is the parent.
+SELF_LOOP_TOLERANCE = 1e-9
+
+
+def self_loops(idx: np.ndarray, vals: np.ndarray, succ: Successors) -> np.ndarray:
+    """Mask of the children of ``(idx, vals)`` that are that belief again.
+
+    Robots that wait, or observe nothing new, come back to the same belief; knowing which
+    edges loop lets a backup solve the loop in closed form instead of walking around it.
+
+    Examples
+    --------
+    >>> from solver.kernels import SolverModel
+    >>> from solver.testing_models import tiger
+    >>> sm = SolverModel(tiger())
+    >>> idx, vals = np.array([0, 1]), np.array([0.5, 0.5])
+    >>> self_loops(idx, vals, sm.successors(idx, vals)).tolist()  # opening resets the tiger
+    [False, False, True, True, True, True]
+    """
+    position = np.searchsorted(succ.support, idx)
+    inside = position < succ.support.size
+    if not inside.all() or not np.array_equal(succ.support[position], idx):
+        return np.zeros(succ.actions.size, dtype=bool)
+    parent = np.zeros(succ.support.size)
+    parent[position] = vals
+    children = succ.joint / succ.probabilities
+    return np.abs(children - parent[:, None]).max(axis=0) <= SELF_LOOP_TOLERANCE
+
+
 class BeliefTree:
     """Belief nodes, their edges and per-node bound caches.
 
@@ -68,6 +97,7 @@ class BeliefTree:
         )  # next pair id to fold in (-1: not evaluated)
         self.edge_child = GrowingArray(np.int64)
         self.edge_observation = GrowingArray(np.int64)
+        self.edge_self = GrowingArray(np.bool_)  # the child is the node's own belief
         self._successors: dict[int, Successors] = {}
         self._cached_floats = 0
 
@@ -147,7 +177,9 @@ class BeliefTree:
         self.edge_best.extend(np.full(m, -1))
         self.edge_upper.extend(np.full(m, np.inf))
         self.edge_upper_stamp.extend(np.full(m, -1, dtype=np.int64))
-        self.edge_child.extend(np.full(m, -1))
+        loops = self_loops(*self.belief(node), succ)
+        self.edge_child.extend(np.where(loops, node, -1))
+        self.edge_self.extend(loops)
         self.reward_start.view()[node] = len(self.rewards)
         self.rewards.extend(succ.rewards)
         self._remember(node, succ)

@@ -33,7 +33,7 @@ class HSVI(BoundSearch):
     improvement_factor = 0.95
 
     def select_edge(self, node: int, action: int, width: float) -> int:
-        """Edge of ``action`` with the largest ``P(o) (U - L) - P(o) width``; -1 if none."""
+        """Edge of ``action`` of largest ``P(o) (U - L) - P(o) width``, loops excluded; -1: none."""
         tree = self.tree
         edges = self.action_edges(node, action)
         if edges.size == 0:
@@ -43,7 +43,10 @@ class HSVI(BoundSearch):
             - tree.edge_lower.view()[edges]
             - tree.edge_probability.view()[edges] * width
         )
-        return int(edges[int(np.argmax(excess))])
+        # a loop leads back to the node itself, whose bounds the backups just settled
+        excess[tree.edge_self.view()[edges]] = -np.inf
+        best = int(np.argmax(excess))
+        return int(edges[best]) if np.isfinite(excess[best]) else -1
 
     def trial(self) -> None:
         """Descend while the excess uncertainty is positive, then back up the path."""

@@ -165,13 +165,9 @@ class SARSOP(HSVI):
 
     def valid_edges(self, node: int) -> np.ndarray:
         """Edges under actions that may be optimal: ``Q_U(b, a) >= L(b)``."""
-        tree, sm = self.tree, self.sm
-        edges = tree.edges(node)
-        actions = tree.edge_action.view()[edges]
-        q_upper = tree.node_rewards(node) + sm.discount * np.bincount(
-            actions, tree.edge_upper.view()[edges], minlength=sm.num_actions
-        )
-        return (q_upper >= tree.lower.view()[node])[actions]
+        tree = self.tree
+        actions = tree.edge_action.view()[tree.edges(node)]
+        return (self.upper_q_values(node) >= tree.lower.view()[node])[actions]
 
     def live_nodes(self) -> np.ndarray:
         """Backed-up nodes reachable through actions with ``Q_U(b, a) >= L(b)``."""

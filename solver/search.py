@@ -30,6 +30,7 @@ from compiler.model import Model
 from .alpha_set import AlphaSet
 from .belief_tree import BeliefTree
 from .bounds import blind_lower_bound, fast_informed_bound
+from .graph_sweep import sweep_upper
 from .kernels import SolverModel
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
@@ -42,8 +43,17 @@ IMPROVEMENT = 1e-12
 CORNER_MASS = 0.5
 #: Models with at least this many states use the compiled sawtooth scan.
 COMPILED_FROM = 20
-#: Pruning may use at most this share of the elapsed time.
-PRUNING_SHARE = 0.1
+#: The upper bound is swept over the explored graph (:mod:`solver.graph_sweep`) once this
+#: many backups were done since the last sweep, per backed-up node: a sweep costs a few
+#: vectorised passes over every edge, so it is amortised over a tenth as many backups.
+SWEEP_EVERY_PER_NODE = 0.1
+#: ... and never more often than every this many backups.
+SWEEP_EVERY_MIN = 50
+#: Alpha pruning may refresh at most this many nodes per backup done so far. A work budget,
+#: not a share of the clock, so that a run with a given seed is reproducible: which vectors
+#: are pruned, and when, changes the search that follows (a timed budget made RockSample_5_5
+#: need anywhere from 860 to 6,400 backups to come within 1% of its value).
+PRUNING_REFRESHES_PER_BACKUP = 1.0
 
 
 def _grown(size: int, last: int) -> bool:
@@ -96,6 +106,8 @@ class BoundSearch:
         self.trials = 0
         self._pairs_after_prune = 0
         self._alphas_after_prune = len(self.gamma)
+        self._pruning_refreshes = 0
+        self._backups_at_sweep = 0
         self.history = BoundsHistory()
         self.timer.add("initial bounds", time.perf_counter() - started)
         self._clock_start = time.perf_counter()
@@ -186,7 +198,7 @@ class BoundSearch:
         actions' cached Q-values stay valid upper bounds because pairs only lower them.
         """
         started = time.perf_counter()
-        tree, sm = self.tree, self.sm
+        tree = self.tree
         succ = tree.expand(node)
         edges = tree.edges(node)
         actions = tree.edge_action.view()[edges]
@@ -195,9 +207,7 @@ class BoundSearch:
         if stamps.size and stamps[0] < 0:  # first visit: corner and plane terms of every edge
             edge_upper[:] = self.upper.base(succ.support, succ.joint)
             stamps[:] = 0
-        q_upper = succ.rewards + sm.discount * np.bincount(
-            actions, edge_upper, minlength=sm.num_actions
-        )
+        q_upper = self.upper_q_values(node)
         while True:
             action = int(np.argmax(q_upper))
             mine = actions == action
@@ -211,13 +221,45 @@ class BoundSearch:
             )
             edge_upper[mine] = values
             stamps[mine] = stamp
-            q_upper[action] = succ.rewards[action] + sm.discount * float(values.sum())
+            q_upper = self.upper_q_values(node)
         tree.upper_action.view()[node] = action
         if q_upper[action] < tree.upper.view()[node] - IMPROVEMENT:
             tree.upper.view()[node] = q_upper[action]
             idx, vals = tree.belief(node)
             tree.pair.view()[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
         self.timer.add("upper backup", time.perf_counter() - started)
+
+    def upper_q_values(self, node: int) -> np.ndarray:
+        """``Q_U(b, a)`` of every action from the cached edges, loops back to ``b`` solved.
+
+        With ``c_a`` the reward plus the discounted bounds of the edges that leave ``b`` and
+        ``p_a`` the probability of coming back, ``V*(b) <= u = max_a c_a / (1 - discount
+        p_a)`` (the fixed point of ``u = max_a c_a + discount p_a u``), so the edges that come
+        back are bounded by ``min(u, U(b))`` instead of needing one backup per turn around
+        the loop: with ``p = 0.8`` and discount 0.9 the plain backup shrinks the loop's gap by
+        only 28% per visit.
+        """
+        tree, sm = self.tree, self.sm
+        edges = tree.edges(node)
+        actions = tree.edge_action.view()[edges]
+        edge_upper = tree.edge_upper.view()[edges]
+        loops = tree.edge_self.view()[edges]
+        rewards = tree.node_rewards(node)
+        if not loops.any():
+            return rewards + sm.discount * np.bincount(
+                actions, edge_upper, minlength=sm.num_actions
+            )
+        leaving = ~loops
+        onward = rewards + sm.discount * np.bincount(
+            actions[leaving], edge_upper[leaving], minlength=sm.num_actions
+        )
+        probability = tree.edge_probability.view()[edges][loops]
+        back = np.bincount(actions[loops], probability, minlength=sm.num_actions)
+        fixed_point = float((onward / (1.0 - sm.discount * back)).max())
+        here = min(
+            fixed_point, float(tree.upper.view()[node]), (edge_upper[loops] / probability).min()
+        )
+        return onward + sm.discount * back * here
 
     def backup(self, node: int) -> None:
         """Both backups at ``node`` (expanding it on first visit)."""
@@ -258,16 +300,6 @@ class BoundSearch:
         mine = np.flatnonzero(self.tree.edge_action.view()[edges] == action)
         return mine + edges.start
 
-    def q_values(self, node: int, action: int) -> tuple[float, float]:
-        """``(Q_L, Q_U)`` of ``action`` at ``node`` from the cached edges."""
-        tree = self.tree
-        edges = self.action_edges(node, action)
-        reward = float(tree.node_rewards(node)[action])
-        gamma = self.sm.discount
-        q_low = reward + gamma * float(tree.edge_lower.view()[edges].sum())
-        q_high = reward + gamma * float(tree.edge_upper.view()[edges].sum())
-        return q_low, q_high
-
     # -- the anytime loop -----------------------------------------------------------
     def trial(self) -> None:  # pragma: no cover - abstract
         """One exploration from the root; backs up what it visits."""
@@ -278,17 +310,36 @@ class BoundSearch:
         return np.flatnonzero(self.tree.visits.view() > 0)
 
     def maintain(self) -> None:
-        """Prune the pair and alpha pools when they grew (within a time share)."""
+        """Sweep the upper bound now and then; prune the pair and alpha pools when they grew."""
         started = time.perf_counter()
-        if self.timer.shares.get("pruning", 0.0) > PRUNING_SHARE * self.elapsed():
-            return
+        nodes = int(np.count_nonzero(self.tree.visits.view()))
+        due = max(SWEEP_EVERY_MIN, SWEEP_EVERY_PER_NODE * nodes)
+        if self.backups - self._backups_at_sweep >= due:
+            self.sweep()
+        self.timer.add("graph sweep", time.perf_counter() - started)
+        started = time.perf_counter()
         if _grown(len(self.upper), self._pairs_after_prune):
             self.prune_pairs()
             self._pairs_after_prune = len(self.upper)
-        if _grown(len(self.gamma), self._alphas_after_prune):
+        within_budget = self._pruning_refreshes <= PRUNING_REFRESHES_PER_BACKUP * self.backups
+        if within_budget and _grown(len(self.gamma), self._alphas_after_prune):
             self.prune_alphas()
             self._alphas_after_prune = len(self.gamma)
         self.timer.add("pruning", time.perf_counter() - started)
+
+    def sweep(self) -> int:
+        """Sweep the upper bound over the explored graph; store pairs where it fell.
+
+        Returns the number of nodes whose bound fell.
+        """
+        tree = self.tree
+        improved = sweep_upper(tree, self.sm.discount)
+        for node in improved.tolist():
+            idx, vals = tree.belief(node)
+            value = float(tree.upper.view()[node])
+            tree.pair.view()[node] = self.upper.add(idx, vals, value, owner=node)
+        self._backups_at_sweep = self.backups
+        return improved.size
 
     def prune_pairs(self) -> int:
         """Drop pairs superseded by a newer pair of the same node (same belief, lower value)."""
@@ -309,6 +360,7 @@ class BoundSearch:
         """
         tree = self.tree
         live = self.live_nodes()
+        self._pruning_refreshes += live.size
         keep = np.zeros(len(self.gamma), dtype=bool)
         for node in live:
             self.refresh_lower(int(node))

@@ -93,3 +93,38 @@ def random_model(
         discount=discount,
         name=f"random{num_states}",
     )
+
+
+def doorbell(discount: float = 0.95, ring_if_present: float = 1.0) -> Model:
+    """A robot at a door that waits for visitors: the smallest model with belief loops.
+
+    A visitor arrives with probability 0.2 per step and rings (always, by default); nobody
+    rings when nobody is there. Waiting while someone is at the door costs 1, opening pays 5
+    when someone is there and costs 2 otherwise, and lets the visitor in. From "nobody there",
+    waiting and hearing nothing, or opening, lead back to "nobody there": the belief loops.
+
+    Examples
+    --------
+    >>> m = doorbell()
+    >>> m.T[0].toarray().tolist()
+    [[0.8, 0.2], [0.0, 1.0]]
+    """
+    states = FactoredSpace.flat(["nobody", "visitor"])
+    actions = FactoredSpace.flat(["wait", "open"], "action")
+    observations = FactoredSpace.flat(["quiet", "ring"], "observation")
+    wait = np.array([[0.8, 0.2], [0.0, 1.0]])
+    let_in = np.array([[1.0, 0.0], [1.0, 0.0]])
+    hear = np.array([[1.0, 0.0], [1.0 - ring_if_present, ring_if_present]])
+    silence = np.array([[1.0, 0.0], [1.0, 0.0]])
+    rewards = np.array([[0.0, -2.0], [-1.0, 5.0]])
+    return Model(
+        states,
+        actions,
+        observations,
+        [wait, let_in],
+        [hear, silence],
+        rewards,
+        b0=np.array([1.0, 0.0]),
+        discount=discount,
+        name="doorbell",
+    )

@@ -1,0 +1,45 @@
+"""The belief DAG: de-duplication and the edges that loop back to their node."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from solver.belief_tree import BeliefTree, self_loops
+from solver.kernels import SolverModel
+from solver.testing_models import doorbell, tiger
+
+
+def test_waiting_and_hearing_nothing_loops_back_to_nobody_there() -> None:
+    sm = SolverModel(doorbell())
+    tree = BeliefTree(sm)
+    root = tree.add_belief(*tree.model_beliefs_root())
+    succ = tree.expand(root)
+    edges = tree.edges(root)
+    loops = tree.edge_self.view()[edges]
+    actions, observations = succ.actions.tolist(), succ.observations.tolist()
+    looping = {(a, o) for a, o, loop in zip(actions, observations, loops, strict=True) if loop}
+    assert looping == {(0, 0), (1, 0)}  # wait + quiet, open + quiet
+    assert np.all(tree.edge_child.view()[edges][loops] == root)
+    assert np.all(tree.edge_child.view()[edges][~loops] == -1)
+
+
+def test_a_noisy_bell_makes_quiet_informative_so_nothing_loops() -> None:
+    sm = SolverModel(doorbell(ring_if_present=0.9))
+    idx, vals = np.array([0]), np.array([1.0])
+    # after waiting, "quiet" leaves a little doubt: not the corner again
+    loops = self_loops(idx, vals, sm.successors(idx, vals))
+    succ = sm.successors(idx, vals)
+    wait_quiet = np.flatnonzero((succ.actions == 0) & (succ.observations == 0))
+    assert not loops[wait_quiet].any()
+
+
+def test_a_belief_whose_support_is_not_among_the_children_has_no_loop() -> None:
+    sm = SolverModel(tiger())
+    idx, vals = np.array([0]), np.array([1.0])
+    succ = sm.successors(idx, vals)
+    # listening keeps the tiger where it is: the child after hearing it left is the corner
+    loops = self_loops(idx, vals, succ)
+    listen_left = np.flatnonzero((succ.actions == 0) & (succ.observations == 0))
+    assert loops[listen_left].all()
+    # opening resets to uniform: never the corner
+    assert not loops[succ.actions > 0].any()

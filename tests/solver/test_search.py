@@ -1,0 +1,59 @@
+"""The bound search engine: closed-form loops, sweeps and reproducible pruning."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from solver.sarsop import SARSOP
+from solver.search import BoundSearch
+from solver.testing_models import doorbell, random_model
+
+exact = pytest.importorskip("solver.exact", reason="solver/exact.py absent")
+
+
+def test_one_backup_of_a_loop_gives_its_fixed_point() -> None:
+    model = doorbell()
+    search = BoundSearch(model)  # the constructor backs up the root, the corner "nobody"
+    tree, root = search.tree, search.root
+    edges = tree.edges(root)
+    actions = tree.edge_action.view()[edges]
+    loops = tree.edge_self.view()[edges]
+    rewards = tree.node_rewards(root)
+    gamma = model.discount
+    onward = rewards + gamma * np.bincount(
+        actions[~loops], tree.edge_upper.view()[edges][~loops], minlength=2
+    )
+    back = np.bincount(actions[loops], tree.edge_probability.view()[edges][loops], minlength=2)
+    assert back.tolist() == pytest.approx([0.8, 1.0])
+    # waiting from "nobody" hears nothing with 0.8; opening always comes back
+    fixed_point = (onward / (1 - gamma * back)).max()
+    assert search.upper_root() == pytest.approx(fixed_point)
+    oracle = exact.exact_value_iteration(model, horizon=400)
+    assert search.upper_root() >= oracle.value(model.b0) - 1e-9
+    # never above what a plain backup of the same edges gives
+    plain = rewards + gamma * np.bincount(actions, tree.edge_upper.view()[edges], minlength=2)
+    assert search.upper_root() <= plain.max() + 1e-12
+
+
+def test_the_upper_q_values_bound_the_exact_q_values() -> None:
+    model = doorbell(ring_if_present=0.9)
+    oracle = exact.exact_value_iteration(model, horizon=400)
+    search = SARSOP(model)
+    search.run(timeout=5.0, target_gap=1e-4)
+    assert search.upper_root() >= oracle.value(model.b0) - 1e-6
+    assert search.lower_root() <= oracle.value(model.b0) + 1e-6
+    assert search.upper_root() - search.lower_root() <= 1e-4
+
+
+def _bounds_after_trials(seed: int) -> tuple[float, float, int, int]:
+    search = SARSOP(random_model(12, 3, 3, seed=seed, discount=0.95), seed=seed)
+    for _ in range(60):
+        search.trial()
+        search.maintain()
+    return search.lower_root(), search.upper_root(), len(search.gamma), len(search.upper)
+
+
+def test_the_same_seed_gives_the_same_search() -> None:
+    # pruning is triggered by work done, not by the clock: the runs cannot drift apart
+    assert _bounds_after_trials(2) == _bounds_after_trials(2)
