@@ -74,8 +74,10 @@ def run_after_import(name: str, callback: "Callable[[ModuleType], object]") -> N
     """Call ``callback(module)`` once module ``name`` has been imported and executed.
 
     If ``name`` is imported already, the callback runs now. Otherwise a one-shot finder goes
-    to the front of :data:`sys.meta_path`; an exception in the callback becomes a
-    :class:`RuntimeWarning`, so it can never break the import that triggered it.
+    to the front of :data:`sys.meta_path`, unless the same request is pending already (site
+    runs the lines of a venv's ``.pth`` files twice, CPython 3.11-3.13). An exception in the
+    callback becomes a :class:`RuntimeWarning`, so it can never break the import that
+    triggered it.
 
     Parameters
     ----------
@@ -96,7 +98,10 @@ def run_after_import(name: str, callback: "Callable[[ModuleType], object]") -> N
     module = sys.modules.get(name)
     if module is not None:
         callback(module)
-    else:
+    elif not any(
+        isinstance(finder, _RunAfterImport) and (finder.name, finder.callback) == (name, callback)
+        for finder in sys.meta_path
+    ):
         sys.meta_path.insert(0, _RunAfterImport(name, callback))
 
 

@@ -153,12 +153,17 @@ def test_start_up_imports_only_the_hook(tmp_path):
         "import sys\n"
         "heavy = ('numpy', 'scipy', 'compiler', 'gymnasium', 'pomdpc_gym_hook')\n"
         "print(sorted(m for m in heavy if m in sys.modules))\n"
+        "print(sum(type(f).__name__ == '_RunAfterImport' for f in sys.meta_path))\n"
         "import gymnasium\n"
         "print(gymnasium.spec('pomdpc/Model-v0').entry_point, 'compiler' in sys.modules)\n"
     )
     result = run_fresh(code, tmp_path)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.splitlines() == ["['pomdpc_gym_hook']", "compiler.gym:PomdpEnv False"]
+    assert result.stdout.splitlines() == [
+        "['pomdpc_gym_hook']",
+        "1",  # one pending finder, although site runs a venv's .pth lines twice
+        "compiler.gym:PomdpEnv False",
+    ]
 
 
 def test_entry_point_registers_the_plain_id(tiger_npz):

@@ -81,6 +81,16 @@ def test_a_missing_module_fails_as_usual_and_leaves_meta_path(fake_package, monk
     assert sys.meta_path == before
 
 
+def test_a_repeated_request_adds_no_second_finder(fake_package):
+    seen = []
+    for _ in range(2):  # site runs a venv's .pth lines twice (CPython 3.11-3.13)
+        run_after_import(fake_package, seen.append)
+    assert sum(isinstance(f, pomdpc_gym_hook._RunAfterImport) for f in sys.meta_path) == 1
+    import fakegym
+
+    assert seen == [fakegym.registration]
+
+
 def test_other_imports_pass_through(fake_package):
     run_after_import("fakegym.never", pytest.fail)
     import fakegym
