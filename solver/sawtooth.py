@@ -46,7 +46,7 @@ class SawtoothBound:
     def __init__(self, corners: np.ndarray, planes: np.ndarray | None, *, compiled: bool = True):
         self.corners = np.asarray(corners, dtype=np.float64)
         self.planes_t = None if planes is None else np.ascontiguousarray(planes.T)
-        self._position = np.full(self.corners.size, -1, dtype=np.int64)
+        self.position_scratch = np.full(self.corners.size, -1, dtype=np.int64)
         self._local = np.empty(self.corners.size, dtype=np.int64)  # scratch of the kernel
         self.compiled = compiled
         self.ptr = GrowingArray(np.int64, [0])
@@ -55,6 +55,11 @@ class SawtoothBound:
         self.gain = GrowingArray(np.float64)  # v_i - c.b_i (<= 0 for useful pairs)
         self.ids = GrowingArray(np.int64)
         self.owner = GrowingArray(np.int64)  # belief-tree node of the pair, or -1
+        # pairs listed by their first (smallest) state, newest first: a pair can lower a
+        # belief's bound only if the belief holds all of the pair's states, so a query need
+        # only walk the lists of the states it holds
+        self.bucket_head = np.full(self.corners.size, -1, dtype=np.int64)
+        self.bucket_next = GrowingArray(np.int64)
         self.next_id = 0
         self.entries_scanned = 0
 
@@ -70,6 +75,9 @@ class SawtoothBound:
         self.gain.append(value - float(self.corners[idx] @ vals))
         self.ids.append(self.next_id)
         self.owner.append(owner)
+        first = int(idx[0])
+        self.bucket_next.append(self.bucket_head[first])
+        self.bucket_head[first] = len(self.ids) - 1
         self.next_id += 1
         return self.next_id - 1
 
@@ -121,7 +129,7 @@ class SawtoothBound:
         return values, self.next_id
 
     def _scan_compiled(self, scan, support, columns, first, count, values) -> None:  # noqa: ANN001
-        position = self._position
+        position = self.position_scratch
         position[support] = np.arange(support.size)
         try:
             self.entries_scanned += scan(
@@ -143,7 +151,7 @@ class SawtoothBound:
     def _scan_numpy(self, support, columns, first, count, values) -> None:  # noqa: ANN001
         ptr = self.ptr.view()
         lo, hi = int(ptr[first]), int(ptr[count])
-        position = self._position
+        position = self.position_scratch
         position[support] = np.arange(support.size)
         try:
             local = position[self.indices.view()[lo:hi]]
@@ -177,4 +185,21 @@ class SawtoothBound:
         self.ptr.replace(np.concatenate([[0], np.cumsum(lengths[mask])]))
         for column in (self.gain, self.ids, self.owner):
             column.replace(column.view()[mask])
+        self._rebuild_buckets()
         return int((~mask).sum())
+
+    def _rebuild_buckets(self) -> None:
+        """Relink every pair into the list of its first state (after pruning moved them)."""
+        ptr = self.ptr.view()
+        count = ptr.size - 1
+        first = self.indices.view()[ptr[:-1]] if count else np.zeros(0, dtype=np.int64)
+        order = np.lexsort((np.arange(count), first))  # by state, then position
+        same = np.zeros(count, dtype=bool)
+        same[1:] = first[order][1:] == first[order][:-1]
+        following = np.full(count, -1, dtype=np.int64)
+        following[order[1:][same[1:]]] = order[:-1][same[1:]]
+        self.bucket_next.replace(following)
+        self.bucket_head[:] = -1
+        last = np.ones(count, dtype=bool)
+        last[:-1] = ~same[1:]
+        self.bucket_head[first[order][last]] = order[last]

@@ -31,11 +31,12 @@ from .alpha_set import AlphaSet
 from .belief_tree import BeliefTree
 from .bounds import blind_lower_bound, fast_informed_bound
 from .graph_sweep import sweep_upper
-from .kernels import SolverModel
+from .kernels import SolverModel, Successors
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
 from .sawtooth import SawtoothBound
 from .sawtooth_kernel import compiled_scan
+from .upper_kernel import compiled_upper_backup
 
 #: An alpha vector is kept only if it raises the node's bound by more than this.
 IMPROVEMENT = 1e-12
@@ -97,9 +98,9 @@ class BoundSearch:
         for action, alpha in enumerate(blind_lower_bound(self.sm)):
             self.gamma.add(alpha, action)
         self.fib = fast_informed_bound(self.sm)
-        self.upper = SawtoothBound(
-            corners=self.fib.max(axis=0), planes=self.fib, compiled=self._wants_compiled()
-        )
+        compiled = self._wants_compiled()
+        self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=compiled)
+        self._upper_kernel = compiled_upper_backup() if compiled else None
         self.tree = BeliefTree(self.sm)
         self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
         self.backups = 0
@@ -116,12 +117,12 @@ class BoundSearch:
     def _wants_compiled(self) -> bool:
         """Use (and load now, before the clock starts) the compiled sawtooth scan?
 
-        Loading numba and the cached kernel takes about a second, more than a tiny model
+        Loading numba and the cached kernels takes about a second, more than a tiny model
         needs in total, so models below :data:`COMPILED_FROM` states keep the numpy scan.
         """
         if self.sm.num_states < COMPILED_FROM:
             return False
-        return compiled_scan() is not None
+        return compiled_scan() is not None and compiled_upper_backup() is not None
 
     # -- bounds at nodes ------------------------------------------------------------
     def lower_root(self) -> float:
@@ -201,12 +202,28 @@ class BoundSearch:
         tree = self.tree
         succ = tree.expand(node)
         edges = tree.edges(node)
+        stamps = tree.edge_upper_stamp.view()[edges]
+        if stamps.size and stamps[0] < 0:  # first visit: corner and plane terms of every edge
+            tree.edge_upper.view()[edges] = self.upper.base(succ.support, succ.joint)
+            stamps[:] = 0
+        if self._upper_kernel is not None:
+            action, q_upper = self._refresh_compiled(node, succ)
+        else:
+            action, q_upper = self._refresh_python(node, succ)
+        tree.upper_action.view()[node] = action
+        if q_upper[action] < tree.upper.view()[node] - IMPROVEMENT:
+            tree.upper.view()[node] = q_upper[action]
+            idx, vals = tree.belief(node)
+            tree.pair.view()[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
+        self.timer.add("upper backup", time.perf_counter() - started)
+
+    def _refresh_python(self, node: int, succ: Successors) -> tuple[int, np.ndarray]:
+        """Refresh the greedy action's edges until it stays greedy; ``(action, Q_U)``."""
+        tree = self.tree
+        edges = tree.edges(node)
         actions = tree.edge_action.view()[edges]
         edge_upper = tree.edge_upper.view()[edges]
         stamps = tree.edge_upper_stamp.view()[edges]
-        if stamps.size and stamps[0] < 0:  # first visit: corner and plane terms of every edge
-            edge_upper[:] = self.upper.base(succ.support, succ.joint)
-            stamps[:] = 0
         q_upper = self.upper_q_values(node)
         while True:
             action = int(np.argmax(q_upper))
@@ -222,12 +239,38 @@ class BoundSearch:
             edge_upper[mine] = values
             stamps[mine] = stamp
             q_upper = self.upper_q_values(node)
-        tree.upper_action.view()[node] = action
-        if q_upper[action] < tree.upper.view()[node] - IMPROVEMENT:
-            tree.upper.view()[node] = q_upper[action]
-            idx, vals = tree.belief(node)
-            tree.pair.view()[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
-        self.timer.add("upper backup", time.perf_counter() - started)
+        return action, q_upper
+
+    def _refresh_compiled(self, node: int, succ: Successors) -> tuple[int, np.ndarray]:
+        """:meth:`_refresh_python` in one call of :mod:`solver.upper_kernel`."""
+        tree, upper = self.tree, self.upper
+        edges = tree.edges(node)
+        q_upper = np.empty(self.sm.num_actions)
+        action, examined = self._upper_kernel(
+            tree.edge_action.view()[edges],
+            tree.edge_upper.view()[edges],
+            tree.edge_upper_stamp.view()[edges],
+            tree.edge_self.view()[edges],
+            tree.edge_probability.view()[edges],
+            tree.node_rewards(node),
+            float(tree.upper.view()[node]),
+            self.sm.discount,
+            succ.joint,
+            succ.support,
+            upper.corners,
+            upper.position_scratch,
+            upper.ptr.view(),
+            upper.indices.view(),
+            upper.data.view(),
+            upper.gain.view(),
+            upper.ids.view(),
+            upper.bucket_head,
+            upper.bucket_next.view(),
+            upper.next_id,
+            q_upper,
+        )
+        upper.entries_scanned += examined
+        return int(action), q_upper
 
     def upper_q_values(self, node: int) -> np.ndarray:
         """``Q_U(b, a)`` of every action from the cached edges, loops back to ``b`` solved.

@@ -57,3 +57,22 @@ def _bounds_after_trials(seed: int) -> tuple[float, float, int, int]:
 def test_the_same_seed_gives_the_same_search() -> None:
     # pruning is triggered by work done, not by the clock: the runs cannot drift apart
     assert _bounds_after_trials(2) == _bounds_after_trials(2)
+
+
+def test_the_compiled_upper_backup_matches_the_python_one() -> None:
+    model = random_model(30, 3, 4, seed=8, discount=0.95)
+    runs = []
+    for compiled in (True, False):
+        search = SARSOP(model, seed=8)
+        if not compiled:
+            search._upper_kernel = None
+        elif search._upper_kernel is None:
+            pytest.skip("numba is not installed")
+        for _ in range(40):
+            search.trial()
+            search.maintain()
+        tree = search.tree
+        runs.append((tree.upper.view().copy(), tree.upper_action.view().copy()))
+    (upper_compiled, action_compiled), (upper_python, action_python) = runs
+    np.testing.assert_allclose(upper_compiled, upper_python, rtol=1e-12, atol=1e-12)
+    assert np.array_equal(action_compiled, action_python)
