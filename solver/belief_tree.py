@@ -148,7 +148,7 @@ class BeliefTree:
         """``(idx, vals)`` of a node (views)."""
         ptr = self.ptr.view()
         lo, hi = ptr[node], ptr[node + 1]
-        return self.indices.view()[lo:hi], self.values.view()[lo:hi]
+        return self.indices.raw[lo:hi], self.values.raw[lo:hi]
 
     def dense_belief(self, node: int) -> np.ndarray:
         """The node's belief as a dense vector."""
@@ -160,7 +160,7 @@ class BeliefTree:
     # -- expansion ------------------------------------------------------------------
     def is_expanded(self, node: int) -> bool:
         """True once the node's edges exist."""
-        return bool(self.edge_start.view()[node] >= 0)
+        return bool(self.edge_start.raw[node] >= 0)
 
     def expand(self, node: int) -> Successors:
         """Create the node's edges (idempotent) and return its successors."""
@@ -168,8 +168,8 @@ class BeliefTree:
             return self.successors(node)
         succ = self.sm.successors(*self.belief(node))
         m = succ.actions.size
-        self.edge_start.view()[node] = len(self.edge_action)
-        self.edge_count.view()[node] = m
+        self.edge_start.raw[node] = len(self.edge_action)
+        self.edge_count.raw[node] = m
         self.edge_action.extend(succ.actions)
         self.edge_observation.extend(succ.observations)
         self.edge_probability.extend(succ.probabilities)
@@ -180,7 +180,7 @@ class BeliefTree:
         loops = self_loops(*self.belief(node), succ)
         self.edge_child.extend(np.where(loops, node, -1))
         self.edge_self.extend(loops)
-        self.reward_start.view()[node] = len(self.rewards)
+        self.reward_start.raw[node] = len(self.rewards)
         self.rewards.extend(succ.rewards)
         self._remember(node, succ)
         return succ
@@ -199,21 +199,21 @@ class BeliefTree:
 
     def node_rewards(self, node: int) -> np.ndarray:
         """``R(b, a)`` for every action of an expanded node (a view)."""
-        start = int(self.reward_start.view()[node])
-        return self.rewards.view()[start : start + self.sm.num_actions]
+        start = int(self.reward_start.raw[node])
+        return self.rewards.raw[start : start + self.sm.num_actions]
 
     def edges(self, node: int) -> slice:
         """Slice of the node's edges in the edge arrays."""
-        start = int(self.edge_start.view()[node])
-        return slice(start, start + int(self.edge_count.view()[node]))
+        start = int(self.edge_start.raw[node])
+        return slice(start, start + int(self.edge_count.raw[node]))
 
     def child(self, node: int, edge: int) -> int:
         """Node id of the child behind ``edge`` (global edge index), creating it if needed."""
-        child = int(self.edge_child.view()[edge])
+        child = int(self.edge_child.raw[edge])
         if child >= 0:
             return child
         succ = self.successors(node)
-        idx, vals = succ.child_belief(edge - int(self.edge_start.view()[node]))
+        idx, vals = succ.child_belief(edge - int(self.edge_start.raw[node]))
         child = self.add_belief(idx, vals)
-        self.edge_child.view()[edge] = child
+        self.edge_child.raw[edge] = child
         return child

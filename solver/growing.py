@@ -50,6 +50,16 @@ class GrowingArray:
         """The filled prefix (a view: valid until the next append)."""
         return self._data[: self._size]
 
+    @property
+    def raw(self) -> np.ndarray:
+        """The whole buffer, filled prefix first, for indexing inside it without a view.
+
+        ``g.raw[i]`` is ``g.view()[i]`` for any ``i < len(g)`` (or an in-range slice or index
+        array) at a tenth of the cost: the solvers index node and edge arrays this way tens of
+        times per backup.
+        """
+        return self._data
+
     def replace(self, values: np.ndarray) -> None:
         """Replace the whole content (after pruning)."""
         self._size = 0

@@ -39,12 +39,12 @@ class HSVI(BoundSearch):
         if edges.size == 0:
             return -1
         excess = (
-            tree.edge_upper.view()[edges]
-            - tree.edge_lower.view()[edges]
-            - tree.edge_probability.view()[edges] * width
+            tree.edge_upper.raw[edges]
+            - tree.edge_lower.raw[edges]
+            - tree.edge_probability.raw[edges] * width
         )
         # a loop leads back to the node itself, whose bounds the backups just settled
-        excess[tree.edge_self.view()[edges]] = -np.inf
+        excess[tree.edge_self.raw[edges]] = -np.inf
         best = int(np.argmax(excess))
         return int(edges[best]) if np.isfinite(excess[best]) else -1
 
@@ -59,10 +59,10 @@ class HSVI(BoundSearch):
         for _depth in range(MAX_DEPTH):
             if _depth:
                 self.backup(node)
-            if tree.upper.view()[node] - tree.lower.view()[node] <= width or self.out_of_time():
+            if tree.upper.raw[node] - tree.lower.raw[node] <= width or self.out_of_time():
                 break
             width /= gamma
-            edge = self.select_edge(node, int(tree.upper_action.view()[node]), width)
+            edge = self.select_edge(node, int(tree.upper_action.raw[node]), width)
             if edge < 0:
                 break
             node = tree.child(node, edge)

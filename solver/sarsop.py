@@ -117,8 +117,8 @@ class SARSOP(HSVI):
 
     def _record_bins(self, node: int) -> None:
         tree = self.tree
-        first, h = self._features(node, float(tree.upper.view()[node]))
-        self.bins.update(node, first_upper=first, entropy=h, lower=float(tree.lower.view()[node]))
+        first, h = self._features(node, float(tree.upper.raw[node]))
+        self.bins.update(node, first_upper=first, entropy=h, lower=float(tree.lower.raw[node]))
 
     def trial(self) -> None:
         """One SARSOP trial from the root with propagated targets."""
@@ -132,19 +132,19 @@ class SARSOP(HSVI):
             if depth:
                 self.backup(node)
                 self._record_bins(node)
-            low, high = float(tree.lower.view()[node]), float(tree.upper.view()[node])
+            low, high = float(tree.lower.raw[node]), float(tree.upper.raw[node])
             if high - low <= 0.5 * width or self.out_of_time():
                 break
-            action = int(tree.upper_action.view()[node])
+            action = int(tree.upper_action.raw[node])
             edge = self.select_edge(node, action, width / gamma)
             if edge < 0:
                 break
             edges = self.action_edges(node, action)
-            probability = float(tree.edge_probability.view()[edge])
-            child_low = float(tree.edge_lower.view()[edge])
-            child_high = float(tree.edge_upper.view()[edge])
-            others_low = float(tree.edge_lower.view()[edges].sum()) - child_low
-            others_high = float(tree.edge_upper.view()[edges].sum()) - child_high
+            probability = float(tree.edge_probability.raw[edge])
+            child_low = float(tree.edge_lower.raw[edge])
+            child_high = float(tree.edge_upper.raw[edge])
+            others_low = float(tree.edge_lower.raw[edges].sum()) - child_low
+            others_high = float(tree.edge_upper.raw[edges].sum()) - child_high
             reward = float(tree.node_rewards(node)[action])
             child = tree.child(node, edge)
             first, h = self._features(child, child_high / probability)
@@ -166,8 +166,8 @@ class SARSOP(HSVI):
     def valid_edges(self, node: int) -> np.ndarray:
         """Edges under actions that may be optimal: ``Q_U(b, a) >= L(b)``."""
         tree = self.tree
-        actions = tree.edge_action.view()[tree.edges(node)]
-        return (self.upper_q_values(node) >= tree.lower.view()[node])[actions]
+        actions = tree.edge_action.raw[tree.edges(node)]
+        return (self.upper_q_values(node) >= tree.lower.raw[node])[actions]
 
     def live_nodes(self) -> np.ndarray:
         """Backed-up nodes reachable through actions with ``Q_U(b, a) >= L(b)``."""
@@ -177,10 +177,10 @@ class SARSOP(HSVI):
         stack = [self.root]
         while stack:
             node = stack.pop()
-            if not tree.is_expanded(node) or tree.visits.view()[node] == 0:
+            if not tree.is_expanded(node) or tree.visits.raw[node] == 0:
                 continue
             edges = tree.edges(node)
-            children = tree.edge_child.view()[edges][self.valid_edges(node)]
+            children = tree.edge_child.raw[edges][self.valid_edges(node)]
             for child in children[children >= 0]:
                 if not seen[child]:
                     seen[child] = True

@@ -128,31 +128,31 @@ class BoundSearch:
     def lower_root(self) -> float:
         """Lower bound at the initial belief (refreshed with vectors added since its backup)."""
         self.refresh_lower(self.root)
-        return float(self.tree.lower.view()[self.root])
+        return float(self.tree.lower.raw[self.root])
 
     def upper_root(self) -> float:
         """Upper bound at the initial belief."""
-        return float(self.tree.upper.view()[self.root])
+        return float(self.tree.upper.raw[self.root])
 
     def refresh_lower(self, node: int) -> None:
         """Bring the node's lower bound and best alpha up to date with the alpha set."""
         tree, gamma = self.tree, self.gamma
-        if tree.lower_epoch.view()[node] != gamma.epoch:
-            tree.lower_epoch.view()[node] = gamma.epoch
-            tree.lower_stamp.view()[node] = 0
-            tree.lower.view()[node] = -np.inf
-            tree.best_alpha.view()[node] = -1
+        if tree.lower_epoch.raw[node] != gamma.epoch:
+            tree.lower_epoch.raw[node] = gamma.epoch
+            tree.lower_stamp.raw[node] = 0
+            tree.lower.raw[node] = -np.inf
+            tree.best_alpha.raw[node] = -1
             if tree.is_expanded(node):
                 edges = tree.edges(node)
-                tree.edge_lower.view()[edges] = -np.inf
-        start = int(tree.lower_stamp.view()[node])
+                tree.edge_lower.raw[edges] = -np.inf
+        start = int(tree.lower_stamp.raw[node])
         if start >= len(gamma):
             return
         idx, vals = tree.belief(node)
         value, best = gamma.best(idx, vals[:, None], start)
-        if value[0] > tree.lower.view()[node]:
-            tree.lower.view()[node] = value[0]
-            tree.best_alpha.view()[node] = best[0]
+        if value[0] > tree.lower.raw[node]:
+            tree.lower.raw[node] = value[0]
+            tree.best_alpha.raw[node] = best[0]
 
     def backup_lower(self, node: int) -> None:
         """Refresh the edges' lower bounds, then add the best action's alpha if it helps."""
@@ -161,34 +161,34 @@ class BoundSearch:
         succ = tree.expand(node)
         self.refresh_lower(node)
         edges = tree.edges(node)
-        start = int(tree.lower_stamp.view()[node])
-        edge_lower = tree.edge_lower.view()[edges]
-        edge_best = tree.edge_best.view()[edges]
+        start = int(tree.lower_stamp.raw[node])
+        edge_lower = tree.edge_lower.raw[edges]
+        edge_best = tree.edge_best.raw[edges]
         value, best = gamma.best(succ.support, succ.joint, start)
         better = value > edge_lower
         edge_lower[better] = value[better]
         edge_best[better] = best[better]
-        tree.lower_stamp.view()[node] = len(gamma)
-        actions = tree.edge_action.view()[edges]
+        tree.lower_stamp.raw[node] = len(gamma)
+        actions = tree.edge_action.raw[edges]
         q_lower = succ.rewards + sm.discount * np.bincount(
             actions, edge_lower, minlength=sm.num_actions
         )
         action = int(np.argmax(q_lower))
-        if q_lower[action] > tree.lower.view()[node] + IMPROVEMENT:
+        if q_lower[action] > tree.lower.raw[node] + IMPROVEMENT:
             alpha = sm.backup_from_children(
                 action,
                 gamma.vectors_t.view(),
                 actions,
-                tree.edge_observation.view()[edges],
+                tree.edge_observation.raw[edges],
                 edge_best,
-                int(tree.best_alpha.view()[node]),
+                int(tree.best_alpha.raw[node]),
             )
             idx, vals = tree.belief(node)
             new_value = float(alpha[idx] @ vals)
-            if new_value > tree.lower.view()[node] + IMPROVEMENT:
+            if new_value > tree.lower.raw[node] + IMPROVEMENT:
                 position = gamma.add(alpha, action)
-                tree.lower.view()[node] = new_value
-                tree.best_alpha.view()[node] = position
+                tree.lower.raw[node] = new_value
+                tree.best_alpha.raw[node] = position
         self.timer.add("lower backup", time.perf_counter() - started)
 
     def backup_upper(self, node: int) -> None:
@@ -202,28 +202,28 @@ class BoundSearch:
         tree = self.tree
         succ = tree.expand(node)
         edges = tree.edges(node)
-        stamps = tree.edge_upper_stamp.view()[edges]
+        stamps = tree.edge_upper_stamp.raw[edges]
         if stamps.size and stamps[0] < 0:  # first visit: corner and plane terms of every edge
-            tree.edge_upper.view()[edges] = self.upper.base(succ.support, succ.joint)
+            tree.edge_upper.raw[edges] = self.upper.base(succ.support, succ.joint)
             stamps[:] = 0
         if self._upper_kernel is not None:
             action, q_upper = self._refresh_compiled(node, succ)
         else:
             action, q_upper = self._refresh_python(node, succ)
-        tree.upper_action.view()[node] = action
-        if q_upper[action] < tree.upper.view()[node] - IMPROVEMENT:
-            tree.upper.view()[node] = q_upper[action]
+        tree.upper_action.raw[node] = action
+        if q_upper[action] < tree.upper.raw[node] - IMPROVEMENT:
+            tree.upper.raw[node] = q_upper[action]
             idx, vals = tree.belief(node)
-            tree.pair.view()[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
+            tree.pair.raw[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
         self.timer.add("upper backup", time.perf_counter() - started)
 
     def _refresh_python(self, node: int, succ: Successors) -> tuple[int, np.ndarray]:
         """Refresh the greedy action's edges until it stays greedy; ``(action, Q_U)``."""
         tree = self.tree
         edges = tree.edges(node)
-        actions = tree.edge_action.view()[edges]
-        edge_upper = tree.edge_upper.view()[edges]
-        stamps = tree.edge_upper_stamp.view()[edges]
+        actions = tree.edge_action.raw[edges]
+        edge_upper = tree.edge_upper.raw[edges]
+        stamps = tree.edge_upper_stamp.raw[edges]
         q_upper = self.upper_q_values(node)
         while True:
             action = int(np.argmax(q_upper))
@@ -247,13 +247,13 @@ class BoundSearch:
         edges = tree.edges(node)
         q_upper = np.empty(self.sm.num_actions)
         action, examined = self._upper_kernel(
-            tree.edge_action.view()[edges],
-            tree.edge_upper.view()[edges],
-            tree.edge_upper_stamp.view()[edges],
-            tree.edge_self.view()[edges],
-            tree.edge_probability.view()[edges],
+            tree.edge_action.raw[edges],
+            tree.edge_upper.raw[edges],
+            tree.edge_upper_stamp.raw[edges],
+            tree.edge_self.raw[edges],
+            tree.edge_probability.raw[edges],
             tree.node_rewards(node),
-            float(tree.upper.view()[node]),
+            float(tree.upper.raw[node]),
             self.sm.discount,
             succ.joint,
             succ.support,
@@ -284,9 +284,9 @@ class BoundSearch:
         """
         tree, sm = self.tree, self.sm
         edges = tree.edges(node)
-        actions = tree.edge_action.view()[edges]
-        edge_upper = tree.edge_upper.view()[edges]
-        loops = tree.edge_self.view()[edges]
+        actions = tree.edge_action.raw[edges]
+        edge_upper = tree.edge_upper.raw[edges]
+        loops = tree.edge_self.raw[edges]
         rewards = tree.node_rewards(node)
         if not loops.any():
             return rewards + sm.discount * np.bincount(
@@ -296,11 +296,11 @@ class BoundSearch:
         onward = rewards + sm.discount * np.bincount(
             actions[leaving], edge_upper[leaving], minlength=sm.num_actions
         )
-        probability = tree.edge_probability.view()[edges][loops]
+        probability = tree.edge_probability.raw[edges][loops]
         back = np.bincount(actions[loops], probability, minlength=sm.num_actions)
         fixed_point = float((onward / (1.0 - sm.discount * back)).max())
         here = min(
-            fixed_point, float(tree.upper.view()[node]), (edge_upper[loops] / probability).min()
+            fixed_point, float(tree.upper.raw[node]), (edge_upper[loops] / probability).min()
         )
         return onward + sm.discount * back * here
 
@@ -312,7 +312,7 @@ class BoundSearch:
             self.timer.add("expansion", time.perf_counter() - started)
         self.backup_lower(node)
         self.backup_upper(node)
-        self.tree.visits.view()[node] += 1
+        self.tree.visits.raw[node] += 1
         self.backups += 1
 
     def back_up_path(self, path: list[int]) -> None:
@@ -340,7 +340,7 @@ class BoundSearch:
     def action_edges(self, node: int, action: int) -> np.ndarray:
         """Global indices of the node's edges under ``action``."""
         edges = self.tree.edges(node)
-        mine = np.flatnonzero(self.tree.edge_action.view()[edges] == action)
+        mine = np.flatnonzero(self.tree.edge_action.raw[edges] == action)
         return mine + edges.start
 
     # -- the anytime loop -----------------------------------------------------------
@@ -379,20 +379,20 @@ class BoundSearch:
         improved = sweep_upper(tree, self.sm.discount)
         for node in improved.tolist():
             idx, vals = tree.belief(node)
-            value = float(tree.upper.view()[node])
-            tree.pair.view()[node] = self.upper.add(idx, vals, value, owner=node)
+            value = float(tree.upper.raw[node])
+            tree.pair.raw[node] = self.upper.add(idx, vals, value, owner=node)
         self._backups_at_sweep = self.backups
         return improved.size
 
     def prune_pairs(self) -> int:
         """Drop pairs superseded by a newer pair of the same node (same belief, lower value)."""
         owners = self.upper.owner.view()
-        newest = self.tree.pair.view()[owners] == self.upper.ids.view()
+        newest = self.tree.pair.raw[owners] == self.upper.ids.view()
         return self.upper.keep(newest | (owners < 0))
 
     def valid_edges(self, node: int) -> np.ndarray:
         """Mask over the node's edges whose children count as witnesses: all of them."""
-        return np.ones(int(self.tree.edge_count.view()[node]), dtype=bool)
+        return np.ones(int(self.tree.edge_count.raw[node]), dtype=bool)
 
     def prune_alphas(self) -> int:
         """Keep only alpha vectors that are the best at a live node or at a valid child of one.
@@ -409,9 +409,9 @@ class BoundSearch:
             self.refresh_lower(int(node))
             if tree.is_expanded(int(node)):
                 edges = tree.edges(int(node))
-                current = self.valid_edges(int(node)) & np.isfinite(tree.edge_lower.view()[edges])
-                keep[tree.edge_best.view()[edges][current]] = True
-        best = tree.best_alpha.view()[live]
+                current = self.valid_edges(int(node)) & np.isfinite(tree.edge_lower.raw[edges])
+                keep[tree.edge_best.raw[edges][current]] = True
+        best = tree.best_alpha.raw[live]
         keep[best[best >= 0]] = True
         return self.gamma.keep(keep)
 
