@@ -4,9 +4,10 @@ Why compiled: once the sawtooth scan itself was compiled, the upper backup still
 ms per node on the waiter (44% of the solver's time), most of it Python around three small
 scans per backup: the greedy action changes after its edges are refreshed, so the loop runs
 again, each time building index maps, corner values and Q-values with small numpy calls.
-Here the whole loop is one call, and the pairs scanned are only those listed under a state
-the node's children hold (the bucket lists of :class:`~solver.sawtooth.SawtoothBound`)
-instead of every pair added since the edge was last refreshed.
+Here the whole loop is one call, and each child column scans only the pairs listed under a
+state it holds (the bucket lists of :class:`~solver.sawtooth.SawtoothBound`), a pair being
+useful only if the column holds all of its states, instead of every pair added since the
+edge was last refreshed.
 
 The numbers are those of the Python path (``BoundSearch.backup_upper`` with
 ``compiled=False``); a test runs both on the same trials.
@@ -55,8 +56,6 @@ def _upper_backup(
     """
     n = support.size
     m = actions.size
-    for k in range(n):
-        position[support[k]] = k
     local = np.empty(n, dtype=np.int64)
     mine = np.empty(m, dtype=np.int64)
     num_actions = rewards.size
@@ -96,49 +95,46 @@ def _upper_backup(
         since = stamps[mine[0]]
         if since == next_id:
             break
-        corner_value = np.zeros(count)
         for c in range(count):
             e = mine[c]
-            total = 0.0
+            # the column's own support: a pair can lower it only if it holds all its states
+            held = 0
+            corner_value = 0.0
             for k in range(n):
-                total += corners[support[k]] * joint[k, e]
-            corner_value[c] = total
-        for k in range(n):
-            p = head[support[k]]
-            while p >= 0 and ids[p] >= since:
-                g = gain[p]
-                lo = ptr[p]
-                size = ptr[p + 1] - lo
-                examined += size
-                fits = g < 0.0
-                if fits:
-                    for j in range(size):
-                        row = position[indices[lo + j]]
-                        if row < 0:
-                            fits = False
-                            break
-                        local[j] = row
-                if fits:
-                    for c in range(count):
-                        e = mine[c]
+                x = joint[k, e]
+                if x > 0.0:
+                    position[support[k]] = k
+                    local[held] = k
+                    held += 1
+                    corner_value += corners[support[k]] * x
+            best = edge_upper[e]
+            for h in range(held):
+                p = head[support[local[h]]]
+                while p >= 0 and ids[p] >= since:
+                    g = gain[p]
+                    if g < 0.0:
+                        lo = ptr[p]
+                        hi = ptr[p + 1]
+                        examined += hi - lo
                         phi = np.inf
-                        for j in range(size):
-                            x = joint[local[j], e]
-                            if x <= 0.0:
+                        for j in range(lo, hi):
+                            row = position[indices[j]]
+                            if row < 0:
                                 phi = 0.0
                                 break
-                            r = x / data[lo + j]
+                            r = joint[row, e] / data[j]
                             if r < phi:
                                 phi = r
                         if phi > 0.0:
-                            v = corner_value[c] + phi * g
-                            if v < edge_upper[e]:
-                                edge_upper[e] = v
-                p = following[p]
+                            v = corner_value + phi * g
+                            if v < best:
+                                best = v
+                    p = following[p]
+            edge_upper[e] = best
+            for h in range(held):
+                position[support[local[h]]] = -1
         for c in range(count):
             stamps[mine[c]] = next_id
-    for k in range(n):
-        position[support[k]] = -1
     return action, examined
 
 
