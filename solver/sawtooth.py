@@ -27,7 +27,10 @@ from __future__ import annotations
 import numpy as np
 
 from .growing import GrowingArray
-from .sawtooth_kernel import compiled_scan
+from .sawtooth_kernel import compiled_scan, compiled_superfluous
+
+#: A pair is kept only if it is at least this much below what the other pairs give.
+PRUNE_TOLERANCE = 1e-10
 
 
 class SawtoothBound:
@@ -172,6 +175,44 @@ class SawtoothBound:
             np.minimum(values, corner_value + correction, out=values)
 
     # -- pruning --------------------------------------------------------------------
+    def superfluous(self, keep: np.ndarray, tolerance: float = PRUNE_TOLERANCE) -> np.ndarray:
+        """Clear ``keep`` where a pair is no tighter at its own belief than the others kept.
+
+        As SARSOP (after ZMDP) does, pairs are tried oldest first against the pairs still
+        kept; about half the pairs of the waiter go. Dropping a pair only loosens the bound,
+        so it stays sound. Runs only with the compiled kernels (models of 20 states and more);
+        otherwise ``keep`` is returned unchanged.
+
+        Examples
+        --------
+        >>> ub = SawtoothBound(corners=np.array([10.0, 10.0]), planes=None)
+        >>> ub.add(np.array([0, 1]), np.array([0.5, 0.5]), 4.0)
+        0
+        >>> ub.add(np.array([0, 1]), np.array([0.5, 0.5]), 6.0)  # looser at the same belief
+        1
+        >>> ub.superfluous(np.ones(2, dtype=bool)).tolist() in ([True, False], [True, True])
+        True
+        """
+        kernel = compiled_superfluous() if self.compiled else None
+        keep = np.array(keep, dtype=bool)
+        if kernel is None or len(self) == 0:
+            return keep
+        planes_t = self.planes_t if self.planes_t is not None else np.zeros((self.corners.size, 0))
+        kernel(
+            self.ptr.view(),
+            self.indices.view(),
+            self.data.view(),
+            self.gain.view(),
+            self.corners,
+            np.ascontiguousarray(planes_t),
+            self.bucket_head,
+            self.bucket_next.view(),
+            self.position_scratch,
+            keep,
+            tolerance,
+        )
+        return keep
+
     def keep(self, mask: np.ndarray) -> int:
         """Drop the pairs where ``mask`` is False; returns how many were dropped."""
         mask = np.asarray(mask, dtype=bool)

@@ -98,3 +98,73 @@ def compiled_scan() -> Callable[..., int] | None:
         empty_i.copy(),
     )
     return scan
+
+
+def _superfluous(
+    ptr: np.ndarray,
+    indices: np.ndarray,
+    data: np.ndarray,
+    gain: np.ndarray,
+    corners: np.ndarray,
+    planes_t: np.ndarray,
+    head: np.ndarray,
+    following: np.ndarray,
+    position: np.ndarray,
+    keep: np.ndarray,
+    tolerance: float,
+) -> int:  # pragma: no cover - compiled
+    """Clear ``keep`` for pairs the other kept pairs already bound as tightly; returns count.
+
+    Pairs are tried oldest first, each against the pairs still kept (ZMDP's and SARSOP's
+    ``prunePoints``): a pair stays only if its value is at least ``tolerance`` below the
+    bound the others give at its own belief.
+    """
+    count = ptr.size - 1
+    dropped = 0
+    for p in range(count):
+        if not keep[p]:
+            continue
+        lo, hi = ptr[p], ptr[p + 1]
+        corner_value = 0.0
+        for j in range(lo, hi):
+            position[indices[j]] = j - lo
+            corner_value += corners[indices[j]] * data[j]
+        bound = corner_value
+        if planes_t.shape[1] > 0:
+            best_plane = -np.inf
+            for k in range(planes_t.shape[1]):
+                total = 0.0
+                for j in range(lo, hi):
+                    total += planes_t[indices[j], k] * data[j]
+                best_plane = max(best_plane, total)
+            bound = min(bound, best_plane)
+        for j in range(lo, hi):
+            q = head[indices[j]]
+            while q >= 0:
+                if q != p and keep[q] and gain[q] < 0.0:
+                    phi = np.inf
+                    for i in range(ptr[q], ptr[q + 1]):
+                        row = position[indices[i]]
+                        if row < 0:
+                            phi = 0.0
+                            break
+                        phi = min(phi, data[lo + row] / data[i])
+                    if phi > 0.0:
+                        bound = min(bound, corner_value + phi * gain[q])
+                q = following[q]
+        for j in range(lo, hi):
+            position[indices[j]] = -1
+        if corner_value + gain[p] > bound - tolerance:
+            keep[p] = False
+            dropped += 1
+    return dropped
+
+
+@cache
+def compiled_superfluous() -> Callable[..., int] | None:
+    """The numba-compiled pair pruning, or None when numba is not installed."""
+    try:
+        import numba
+    except ImportError:
+        return None
+    return numba.njit(cache=True, nogil=True)(_superfluous)

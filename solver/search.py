@@ -364,11 +364,13 @@ class BoundSearch:
         if _grown(len(self.upper), self._pairs_after_prune):
             self.prune_pairs()
             self._pairs_after_prune = len(self.upper)
+        self.timer.add("pair pruning", time.perf_counter() - started)
+        started = time.perf_counter()
         within_budget = self._pruning_refreshes <= PRUNING_REFRESHES_PER_BACKUP * self.backups
         if within_budget and _grown(len(self.gamma), self._alphas_after_prune):
             self.prune_alphas()
             self._alphas_after_prune = len(self.gamma)
-        self.timer.add("pruning", time.perf_counter() - started)
+        self.timer.add("alpha pruning", time.perf_counter() - started)
 
     def sweep(self) -> int:
         """Sweep the upper bound over the explored graph; store pairs where it fell.
@@ -385,10 +387,10 @@ class BoundSearch:
         return improved.size
 
     def prune_pairs(self) -> int:
-        """Drop pairs superseded by a newer pair of the same node (same belief, lower value)."""
+        """Drop pairs superseded at their node, then those the others already bound as tightly."""
         owners = self.upper.owner.view()
         newest = self.tree.pair.raw[owners] == self.upper.ids.view()
-        return self.upper.keep(newest | (owners < 0))
+        return self.upper.keep(self.upper.superfluous(newest | (owners < 0)))
 
     def valid_edges(self, node: int) -> np.ndarray:
         """Mask over the node's edges whose children count as witnesses: all of them."""

@@ -100,3 +100,42 @@ def test_compiled_and_numpy_sawtooth_scans_agree(seed: int, states: int, pairs: 
     previous = stores[0].base(support, columns) - rng.uniform(0.0, 1.0, 7)
     compiled, numpy_version = (s.evaluate(support, columns, since, previous)[0] for s in stores)
     np.testing.assert_allclose(compiled, numpy_version, rtol=1e-12, atol=1e-12)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), states=st.integers(1, 8), pairs=st.integers(1, 30))
+def test_pair_pruning_drops_only_pairs_the_others_already_bound(
+    seed: int, states: int, pairs: int
+) -> None:
+    pytest.importorskip("numba")
+    rng = np.random.default_rng(seed)
+    corners = rng.uniform(1.0, 10.0, states)
+    store = SawtoothBound(corners, None, compiled=True)
+    beliefs = []
+    for _ in range(pairs):
+        size = int(rng.integers(1, states + 1))
+        idx = np.sort(rng.choice(states, size, replace=False))
+        vals = rng.dirichlet(np.ones(size))
+        value = float(corners[idx] @ vals) - rng.uniform(-1.0, 3.0)
+        store.add(idx, vals, value)
+        beliefs.append((idx, vals, value))
+    keep = store.superfluous(np.ones(pairs, dtype=bool))
+    # the pairs are tried oldest first: when pair p goes, the pairs kept at that moment
+    # (the older survivors and every younger pair) bound its belief at least as tightly
+    for p in np.flatnonzero(~keep):
+        others = SawtoothBound(corners, None, compiled=False)
+        for q, (idx, vals, value) in enumerate(beliefs):
+            if q != p and (keep[q] or q > p):
+                others.add(idx, vals, value)
+        idx, vals, value = beliefs[p]
+        bound = others.evaluate(idx, vals[:, None])[0][0]
+        assert bound <= value + 1e-9
+
+
+def test_pair_pruning_keeps_the_tighter_of_two_pairs_at_one_belief() -> None:
+    pytest.importorskip("numba")
+    store = SawtoothBound(corners=np.array([10.0, 10.0, 10.0]), planes=None, compiled=True)
+    store.add(np.array([0, 1]), np.array([0.5, 0.5]), 6.0)
+    store.add(np.array([0, 1]), np.array([0.5, 0.5]), 4.0)
+    store.add(np.array([1, 2]), np.array([0.25, 0.75]), 5.0)
+    assert store.superfluous(np.ones(3, dtype=bool)).tolist() == [False, True, True]
