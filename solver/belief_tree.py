@@ -207,6 +207,26 @@ class BeliefTree:
         start = int(self.edge_start.raw[node])
         return slice(start, start + int(self.edge_count.raw[node]))
 
+    def edge_table(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All edges of the expanded ``nodes`` at once: ``(edges, position in nodes)``.
+
+        Examples
+        --------
+        >>> from solver.kernels import SolverModel
+        >>> from solver.testing_models import tiger
+        >>> tree = BeliefTree(SolverModel(tiger()))
+        >>> root = tree.add_belief(*tree.model_beliefs_root())
+        >>> _ = tree.expand(root)
+        >>> edges, owner = tree.edge_table(np.array([root]))
+        >>> edges.tolist(), owner.tolist()
+        ([0, 1, 2, 3, 4, 5], [0, 0, 0, 0, 0, 0])
+        """
+        starts = self.edge_start.raw[nodes]
+        counts = self.edge_count.raw[nodes]
+        offsets = np.cumsum(counts) - counts
+        owner = np.repeat(np.arange(nodes.size), counts)
+        return np.arange(int(counts.sum())) - np.repeat(offsets - starts, counts), owner
+
     def child(self, node: int, edge: int) -> int:
         """Node id of the child behind ``edge`` (global edge index), creating it if needed."""
         child = int(self.edge_child.raw[edge])

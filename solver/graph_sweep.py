@@ -41,13 +41,6 @@ MAX_SWEEPS = 200
 IMPROVEMENT = 1e-12
 
 
-def _edge_ranges(starts: np.ndarray, counts: np.ndarray) -> np.ndarray:
-    """Concatenated ``arange(start, start + count)`` for every (start, count)."""
-    total = int(counts.sum())
-    offsets = np.cumsum(counts) - counts
-    return np.arange(total) - np.repeat(offsets - starts, counts)
-
-
 def sweep_upper(
     tree: BeliefTree,
     discount: float,
@@ -75,9 +68,8 @@ def sweep_upper(
     if nodes.size == 0:
         return nodes
     num_actions = tree.sm.num_actions
-    counts = tree.edge_count.view()[nodes]
-    edges = _edge_ranges(tree.edge_start.view()[nodes], counts)
-    key = np.repeat(np.arange(nodes.size) * num_actions, counts) + tree.edge_action.view()[edges]
+    edges, owner = tree.edge_table(nodes)
+    key = owner * num_actions + tree.edge_action.raw[edges]
     probability = tree.edge_probability.view()[edges]
     cached = tree.edge_upper.view()[edges]
     child = tree.edge_child.view()[edges]

@@ -163,26 +163,37 @@ class SARSOP(HSVI):
             path.append(node)
         self.back_up_path(path)
 
-    def valid_edges(self, node: int) -> np.ndarray:
-        """Edges under actions that may be optimal: ``Q_U(b, a) >= L(b)``."""
-        tree = self.tree
-        actions = tree.edge_action.raw[tree.edges(node)]
-        return (self.upper_q_values(node) >= tree.lower.raw[node])[actions]
+    def witness_edges(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Edges under actions that may be optimal, ``Q_U(b, a) >= L(b)``, for many nodes.
+
+        ``Q_U`` is the plain backup of the cached edge bounds (loops not closed): a looser
+        bound that keeps at least the edges :meth:`BoundSearch.upper_q_values` would keep.
+        """
+        tree, sm = self.tree, self.sm
+        edges, owner = tree.edge_table(nodes)
+        actions = tree.edge_action.raw[edges]
+        key = owner * sm.num_actions + actions
+        rewards = tree.rewards.raw[
+            tree.reward_start.raw[nodes][:, None] + np.arange(sm.num_actions)
+        ].ravel()
+        q_upper = rewards + sm.discount * np.bincount(
+            key, tree.edge_upper.raw[edges], minlength=rewards.size
+        )
+        return edges, owner, q_upper[key] >= tree.lower.raw[nodes][owner]
 
     def live_nodes(self) -> np.ndarray:
         """Backed-up nodes reachable through actions with ``Q_U(b, a) >= L(b)``."""
         tree = self.tree
         seen = np.zeros(len(tree), dtype=bool)
         seen[self.root] = True
-        stack = [self.root]
-        while stack:
-            node = stack.pop()
-            if not tree.is_expanded(node) or tree.visits.raw[node] == 0:
-                continue
-            edges = tree.edges(node)
-            children = tree.edge_child.raw[edges][self.valid_edges(node)]
-            for child in children[children >= 0]:
-                if not seen[child]:
-                    seen[child] = True
-                    stack.append(int(child))
+        frontier = np.array([self.root], dtype=np.int64)
+        while frontier.size:
+            frontier = frontier[
+                (tree.edge_start.raw[frontier] >= 0) & (tree.visits.raw[frontier] > 0)
+            ]
+            edges, _, valid = self.witness_edges(frontier)
+            children = tree.edge_child.raw[edges][valid]
+            children = np.unique(children[children >= 0])
+            frontier = children[~seen[children]]
+            seen[frontier] = True
         return np.flatnonzero(seen & (tree.visits.view() > 0))

@@ -24,6 +24,7 @@ import time
 from typing import Any
 
 import numpy as np
+import scipy.sparse as sp
 
 from compiler.model import Model
 
@@ -50,6 +51,8 @@ COMPILED_FROM = 20
 SWEEP_EVERY_PER_NODE = 0.1
 #: ... and never more often than every this many backups.
 SWEEP_EVERY_MIN = 50
+#: Nodes whose lower bounds are refreshed together while pruning (bounds the dense block).
+REFRESH_CHUNK = 512
 #: Alpha pruning may refresh at most this many nodes per backup done so far. A work budget,
 #: not a share of the clock, so that a run with a given seed is reproducible: which vectors
 #: are pruned, and when, changes the search that follows (a timed budget made RockSample_5_5
@@ -392,9 +395,46 @@ class BoundSearch:
         newest = self.tree.pair.raw[owners] == self.upper.ids.view()
         return self.upper.keep(self.upper.superfluous(newest | (owners < 0)))
 
-    def valid_edges(self, node: int) -> np.ndarray:
-        """Mask over the node's edges whose children count as witnesses: all of them."""
-        return np.ones(int(self.tree.edge_count.raw[node]), dtype=bool)
+    def witness_edges(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Edges of the expanded ``nodes`` whose children count as witnesses.
+
+        Returns ``(edges, owner, mask)``: every edge of the nodes, the position in ``nodes``
+        of the node owning it, and which of them count (here all of them).
+        """
+        edges, owner = self.tree.edge_table(nodes)
+        return edges, owner, np.ones(edges.size, dtype=bool)
+
+    def refresh_lower_many(self, nodes: np.ndarray) -> None:
+        """:meth:`refresh_lower` of many nodes, as a few sparse-times-dense products."""
+        tree, gamma = self.tree, self.gamma
+        stale = nodes[tree.lower_epoch.raw[nodes] != gamma.epoch]
+        if stale.size:
+            tree.lower_epoch.raw[stale] = gamma.epoch
+            tree.lower_stamp.raw[stale] = 0
+            tree.lower.raw[stale] = -np.inf
+            tree.best_alpha.raw[stale] = -1
+            expanded = stale[tree.edge_start.raw[stale] >= 0]
+            tree.edge_lower.raw[tree.edge_table(expanded)[0]] = -np.inf
+        todo = nodes[tree.lower_stamp.raw[nodes] < len(gamma)]
+        for chunk in np.array_split(todo, max(1, -(-todo.size // REFRESH_CHUNK))):
+            if chunk.size == 0:
+                continue
+            starts, ends = tree.ptr.raw[chunk], tree.ptr.raw[chunk + 1]
+            lengths = ends - starts
+            entries = np.arange(int(lengths.sum())) - np.repeat(
+                np.cumsum(lengths) - lengths - starts, lengths
+            )
+            states, column = np.unique(tree.indices.raw[entries], return_inverse=True)
+            beliefs = sp.csr_matrix(
+                (tree.values.raw[entries], column, np.concatenate([[0], np.cumsum(lengths)])),
+                shape=(chunk.size, states.size),
+            )
+            scores = beliefs @ gamma.vectors_t.rows(states)
+            best = np.argmax(scores, axis=1)
+            value = scores[np.arange(chunk.size), best]
+            better = value > tree.lower.raw[chunk]
+            tree.lower.raw[chunk[better]] = value[better]
+            tree.best_alpha.raw[chunk[better]] = best[better]
 
     def prune_alphas(self) -> int:
         """Keep only alpha vectors that are the best at a live node or at a valid child of one.
@@ -406,13 +446,11 @@ class BoundSearch:
         tree = self.tree
         live = self.live_nodes()
         self._pruning_refreshes += live.size
+        self.refresh_lower_many(live)
         keep = np.zeros(len(self.gamma), dtype=bool)
-        for node in live:
-            self.refresh_lower(int(node))
-            if tree.is_expanded(int(node)):
-                edges = tree.edges(int(node))
-                current = self.valid_edges(int(node)) & np.isfinite(tree.edge_lower.raw[edges])
-                keep[tree.edge_best.raw[edges][current]] = True
+        edges, _, valid = self.witness_edges(live[tree.edge_start.raw[live] >= 0])
+        current = valid & np.isfinite(tree.edge_lower.raw[edges])
+        keep[tree.edge_best.raw[edges][current]] = True
         best = tree.best_alpha.raw[live]
         keep[best[best >= 0]] = True
         return self.gamma.keep(keep)
