@@ -27,6 +27,7 @@ Examples
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -159,6 +160,16 @@ class SolverModel:
         for o_a in self.O:
             coo = o_a.tocoo()
             self._o_entries.append((coo.row.astype(np.int64), coo.col.astype(np.int64), coo.data))
+        self._successor_kernel: Callable[..., tuple] | None = None
+
+    def use_compiled(self, kernel: Callable[..., tuple] | None) -> None:
+        """Build children with ``kernel`` (:mod:`solver.successor_kernel`); None: numpy."""
+        self._successor_kernel = kernel
+        if kernel is not None:
+            self._predicted = np.zeros(self.num_actions * self.num_states)
+            self._key_slot = np.full(self.num_actions * self.num_states, -1, dtype=np.int64)
+            self._child_slot = np.full(self.num_actions * self.num_observations, -1, dtype=np.int64)
+            self._state_slot = np.full(self.num_states, -1, dtype=np.int64)
 
     @classmethod
     def from_model(cls, model: Model) -> SolverModel:
@@ -169,6 +180,28 @@ class SolverModel:
     def successors(self, idx: np.ndarray, vals: np.ndarray) -> Successors:
         """Every child of the sparse belief ``(idx, vals)`` with probability above 1e-10."""
         n_s, n_o = self.num_states, self.num_observations
+        if self._successor_kernel is not None:
+            support, joint, child_ids, probability = self._successor_kernel(
+                *self._t_stack,
+                *self._o_stack,
+                idx,
+                vals,
+                n_s,
+                n_o,
+                MIN_CHILD_PROBABILITY,
+                self._predicted,
+                self._key_slot,
+                self._child_slot,
+                self._state_slot,
+            )
+            return Successors(
+                support=support,
+                joint=joint,
+                actions=child_ids // n_o,
+                observations=child_ids % n_o,
+                probabilities=probability,
+                rewards=vals @ self.R[idx],
+            )
         pos, key, weight = gather_rows(*self._t_stack, idx, vals)  # key = a*|S| + s'
         keys, inverse = np.unique(key, return_inverse=True)
         predicted = np.bincount(inverse, weight, minlength=keys.size)

@@ -37,6 +37,7 @@ from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
 from .sawtooth import SawtoothBound
 from .sawtooth_kernel import compiled_scan
+from .successor_kernel import compiled_successors
 from .upper_kernel import compiled_upper_backup
 
 #: An alpha vector is kept only if it raises the node's bound by more than this.
@@ -104,6 +105,7 @@ class BoundSearch:
         compiled = self._wants_compiled()
         self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=compiled)
         self._upper_kernel = compiled_upper_backup() if compiled else None
+        self.sm.use_compiled(compiled_successors() if compiled else None)
         self.tree = BeliefTree(self.sm)
         self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
         self.backups = 0
@@ -125,7 +127,8 @@ class BoundSearch:
         """
         if self.sm.num_states < COMPILED_FROM:
             return False
-        return compiled_scan() is not None and compiled_upper_backup() is not None
+        kernels = (compiled_scan, compiled_upper_backup, compiled_successors)
+        return all(kernel() is not None for kernel in kernels)
 
     # -- bounds at nodes ------------------------------------------------------------
     def lower_root(self) -> float:

@@ -76,3 +76,23 @@ def test_the_compiled_upper_backup_matches_the_python_one() -> None:
     (upper_compiled, action_compiled), (upper_python, action_python) = runs
     np.testing.assert_allclose(upper_compiled, upper_python, rtol=1e-12, atol=1e-12)
     assert np.array_equal(action_compiled, action_python)
+
+
+@pytest.mark.parametrize("seed", [0, 5])
+def test_the_compiled_successors_are_bit_identical_to_numpy(seed: int) -> None:
+    from solver.kernels import SolverModel
+    from solver.successor_kernel import compiled_successors
+
+    kernel = compiled_successors()
+    if kernel is None:
+        pytest.skip("numba is not installed")
+    model = random_model(25, 3, 4, seed=seed)
+    plain, compiled = SolverModel(model), SolverModel(model)
+    compiled.use_compiled(kernel)
+    rng = np.random.default_rng(seed)
+    for size in (1, 3, 25):
+        idx = np.sort(rng.choice(25, size, replace=False))
+        vals = rng.dirichlet(np.ones(size))
+        a, b = plain.successors(idx, vals), compiled.successors(idx, vals)
+        for field in ("support", "joint", "actions", "observations", "probabilities", "rewards"):
+            assert np.array_equal(getattr(a, field), getattr(b, field)), field
