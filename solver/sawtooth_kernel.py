@@ -167,4 +167,21 @@ def compiled_superfluous() -> Callable[..., int] | None:
         import numba
     except ImportError:
         return None
-    return numba.njit(cache=True, nogil=True)(_superfluous)
+    kernel = numba.njit(cache=True, nogil=True)(_superfluous)
+    # load (or compile) now, not at the first pruning inside a solver's clock
+    ptr, one_i, one_f = np.array([0, 1], dtype=np.int64), np.zeros(1, dtype=np.int64), np.ones(1)
+    minus = np.full(1, -1, dtype=np.int64)
+    kernel(
+        ptr,
+        one_i,
+        one_f,
+        -one_f,
+        one_f,
+        np.zeros((1, 0)),
+        one_i,
+        minus,
+        minus.copy(),
+        np.ones(1, dtype=np.bool_),
+        1e-10,
+    )
+    return kernel

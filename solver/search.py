@@ -36,7 +36,7 @@ from .kernels import SolverModel, Successors
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
 from .sawtooth import SawtoothBound
-from .sawtooth_kernel import compiled_scan
+from .sawtooth_kernel import compiled_scan, compiled_superfluous
 from .successor_kernel import compiled_successors
 from .upper_kernel import compiled_upper_backup
 
@@ -122,12 +122,13 @@ class BoundSearch:
     def _wants_compiled(self) -> bool:
         """Use (and load now, before the clock starts) the compiled sawtooth scan?
 
-        Loading numba and the cached kernels takes about a second, more than a tiny model
-        needs in total, so models below :data:`COMPILED_FROM` states keep the numpy scan.
+        Loading numba and the cached kernels takes about a second (compiling them, the first
+        time after an install, about 8 s), more than a tiny model needs in total, so models
+        below :data:`COMPILED_FROM` states keep the numpy versions.
         """
         if self.sm.num_states < COMPILED_FROM:
             return False
-        kernels = (compiled_scan, compiled_upper_backup, compiled_successors)
+        kernels = (compiled_scan, compiled_upper_backup, compiled_successors, compiled_superfluous)
         return all(kernel() is not None for kernel in kernels)
 
     # -- bounds at nodes ------------------------------------------------------------
