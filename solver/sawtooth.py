@@ -175,13 +175,17 @@ class SawtoothBound:
             np.minimum(values, corner_value + correction, out=values)
 
     # -- pruning --------------------------------------------------------------------
-    def superfluous(self, keep: np.ndarray, tolerance: float = PRUNE_TOLERANCE) -> np.ndarray:
+    def superfluous(
+        self, keep: np.ndarray, since: int = 0, tolerance: float = PRUNE_TOLERANCE
+    ) -> np.ndarray:
         """Clear ``keep`` where a pair is no tighter at its own belief than the others kept.
 
-        As SARSOP (after ZMDP) does, pairs are tried oldest first against the pairs still
-        kept; about half the pairs of the waiter go. Dropping a pair only loosens the bound,
-        so it stays sound. Runs only with the compiled kernels (models of 20 states and more);
-        otherwise ``keep`` is returned unchanged.
+        As SARSOP (after ZMDP) does, pairs are tried oldest first against all pairs still
+        kept; about half the pairs of the waiter go. Only pairs of id ``since`` or later are
+        tried (SARSOP tries all each time, a cost quadratic in the pairs of one face).
+        Dropping a pair only loosens the bound, so it stays sound. Runs only with the
+        compiled kernels (models of 20 states and more); otherwise ``keep`` is returned
+        unchanged.
 
         Examples
         --------
@@ -210,6 +214,7 @@ class SawtoothBound:
             self.position_scratch,
             keep,
             tolerance,
+            int(np.searchsorted(self.ids.view(), since)),
         )
         return keep
 

@@ -112,16 +112,17 @@ def _superfluous(
     position: np.ndarray,
     keep: np.ndarray,
     tolerance: float,
+    first: int,
 ) -> int:  # pragma: no cover - compiled
-    """Clear ``keep`` for pairs the other kept pairs already bound as tightly; returns count.
+    """Clear ``keep`` for pairs ``first:`` the other kept pairs already bound as tightly.
 
-    Pairs are tried oldest first, each against the pairs still kept (ZMDP's and SARSOP's
+    Pairs are tried oldest first, each against all pairs still kept (ZMDP's and SARSOP's
     ``prunePoints``): a pair stays only if its value is at least ``tolerance`` below the
-    bound the others give at its own belief.
+    bound the others give at its own belief. Returns how many were dropped.
     """
     count = ptr.size - 1
     dropped = 0
-    for p in range(count):
+    for p in range(first, count):
         if not keep[p]:
             continue
         lo, hi = ptr[p], ptr[p + 1]
@@ -183,5 +184,6 @@ def compiled_superfluous() -> Callable[..., int] | None:
         minus.copy(),
         np.ones(1, dtype=np.bool_),
         1e-10,
+        0,
     )
     return kernel

@@ -114,6 +114,7 @@ class BoundSearch:
         self._alphas_after_prune = len(self.gamma)
         self._pruning_refreshes = 0
         self._backups_at_sweep = 0
+        self._pairs_tried = 0  # pairs with a smaller id were tried by pair pruning already
         self.history = BoundsHistory()
         self.timer.add("initial bounds", time.perf_counter() - started)
         self._clock_start = time.perf_counter()
@@ -397,7 +398,9 @@ class BoundSearch:
         """Drop pairs superseded at their node, then those the others already bound as tightly."""
         owners = self.upper.owner.view()
         newest = self.tree.pair.raw[owners] == self.upper.ids.view()
-        return self.upper.keep(self.upper.superfluous(newest | (owners < 0)))
+        keep = self.upper.superfluous(newest | (owners < 0), since=self._pairs_tried)
+        self._pairs_tried = self.upper.next_id
+        return self.upper.keep(keep)
 
     def witness_edges(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Edges of the expanded ``nodes`` whose children count as witnesses.
