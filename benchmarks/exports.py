@@ -12,7 +12,8 @@ states, printing per model the encoding of each CPF (factored, dense or sparse j
 see :mod:`compiler.export.rddl_sparse`), the ground entries pyRDDLGym builds (and what the
 dense joint encoding would need), the entries it parses, the files' size and the ``make``
 wall and CPU seconds, then steps every action once; then stormpy's DRN loading on the
-largest DRN products.
+largest DRN products, and unified-planning's reader on the PDDL problems the test suite
+leaves to it (over :data:`UP_LINE_LIMIT` lines).
 
 Part 3 (``--calibrate``) fits the RDDL cost model: it forces the dense and the sparse joint
 encoding on a few benchmarks, times ``make`` and fits CPU seconds = a ground + b written + c
@@ -60,6 +61,8 @@ RDDL_CALIBRATION = [
 ]
 #: the largest DRN products (dense observation models)
 DRN_HEAVY = ["cit.POMDP", "sunysb.POMDP", "fourth.POMDP"]
+#: PDDL problems longer than this are read by unified-planning here, not in the test suite
+UP_LINE_LIMIT = 5000
 
 
 def scenario_model(folder: Path, exponent: int) -> tuple[Model, float]:
@@ -137,14 +140,15 @@ def rddl_row(name: str, model: Model, folder: Path) -> str:
     )
 
 
-def rddl_benchmarks() -> list[Path]:
+def rddl_benchmarks(min_states: int = RDDL_MIN_STATES) -> list[Path]:
+    """Benchmarks of ``../shared`` with ``min_states <= |S| < 5,000``, smallest first."""
     sizes = {}
     for line in (BENCHMARKS / "SOURCES.md").read_text().splitlines():
         cells = [c.strip(" `") for c in line.split("|")]
         if len(cells) > 2 and cells[2].isdigit():
             sizes[cells[1]] = int(cells[2])
     return sorted(
-        (BENCHMARKS / name for name, n in sizes.items() if RDDL_MIN_STATES <= n < RDDL_MAX_STATES),
+        (BENCHMARKS / name for name, n in sizes.items() if min_states <= n < RDDL_MAX_STATES),
         key=lambda p: sizes[p.name],
     )
 
@@ -219,6 +223,37 @@ def main(argv: list[str] | None = None) -> None:
             calibrate(folder)
 
 
+def time_unified_planning(folder: Path) -> list[str]:
+    """unified-planning's PDDL reader on every benchmark problem over UP_LINE_LIMIT lines."""
+    import warnings
+
+    import unified_planning.io as up_io
+
+    from compiler.errors import PomdpcError
+    from compiler.export import pddl
+
+    rows = []
+    for path in rddl_benchmarks(min_states=0):
+        try:
+            model = io.load_model(path)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # no 'goal' label: the documented fallback
+                pddl.write(model, folder / f"{model.name}_domain.pddl")
+        except PomdpcError:
+            continue  # refused (mini-hall2); the tests check the refusal
+        paths = pddl.companion_paths(folder / f"{model.name}_domain.pddl")
+        lines = len(paths["problem"].read_text().splitlines())
+        if lines <= UP_LINE_LIMIT:
+            continue
+        start = time.perf_counter()
+        problem = up_io.PDDLReader().parse_problem(str(paths["domain"]), str(paths["problem"]))
+        rows.append(
+            f"| {path.name} | unified-planning | {lines} lines read in "
+            f"{time.perf_counter() - start:.1f} s, {len(problem.actions)} actions |"
+        )
+    return rows
+
+
 def validators(scenario: Model, label: str, folder: Path) -> None:
     print(
         "\npyRDDLGym make() of the RDDL export\n\n| model | states | encoding | ground entries "
@@ -232,6 +267,8 @@ def validators(scenario: Model, label: str, folder: Path) -> None:
     for name in DRN_HEAVY:
         if (BENCHMARKS / name).exists():
             print(f"| {name} | stormpy | {time_drn(BENCHMARKS / name, folder)} |", flush=True)
+    for row in time_unified_planning(folder):
+        print(row, flush=True)
 
 
 if __name__ == "__main__":

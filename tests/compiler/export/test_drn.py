@@ -25,10 +25,10 @@ stormpy = pytest.importorskip("stormpy", reason="stormpy (Storm's Python API) is
 storm_pomdp = pytest.importorskip("stormpy.pomdp")
 storm_io = pytest.importorskip("stormpy.io")
 
-#: the product grows with the (s', o) pairs times their successors; fourth.POMDP (6.8 M
-#: transitions, a 190 MB file) alone would take a minute here, so benchmarks/exports.py
-#: --validators covers it (it loads and passes make_canonic)
-TRANSITION_LIMIT = 3_000_000
+#: the product grows with the (s', o) pairs times their successors; fourth.POMDP, the
+#: largest benchmark under 5,000 states (6.8 M transitions, a 190 MB file), takes ~6 s to
+#: write and build, so every benchmark under 5,000 states is in
+TRANSITION_LIMIT = 10_000_000
 
 
 def product_transitions(model: Model) -> int:

@@ -30,9 +30,11 @@ from tests.compiler.export.export_cases import (
 
 pddl = pytest.importorskip("pddl", reason="the PyPI 'pddl' parser is not installed")
 
-#: unified-planning's pyparsing reader needs seconds per thousand lines; the required
-#: reader (``pddl``) covers every file, unified-planning the problems up to this size
-UP_LINE_LIMIT = 500
+#: unified-planning's pyparsing reader needs ~1.5 s per thousand lines (RockSample_5_7's
+#: 32,000-line problem: 60 s); the required reader (``pddl``) covers every file,
+#: unified-planning the problems up to this size here and the five longer ones in
+#: ``benchmarks/exports.py --validators``
+UP_LINE_LIMIT = 5000
 
 MODEL_FILES = scenario_files() + benchmark_files()
 
