@@ -89,8 +89,8 @@ def test_unreachable_states_and_never_emitted_observations_are_warnings():
 
 def test_reachability_on_a_long_chain_is_exact_and_vectorised():
     n = 20_000
-    chain = sp.diags([np.ones(n - 1)], [1], shape=(n, n), format="csr")
-    chain[n - 1, n - 1] = 1.0  # absorbing end
+    successor = np.minimum(np.arange(n) + 1, n - 1)  # the end is absorbing
+    chain = sp.csr_matrix((np.ones(n), (np.arange(n), successor)), shape=(n, n))
     space = FactoredSpace.numbered(n, "s")
     b0 = np.zeros(n)
     b0[n // 2] = 1.0
