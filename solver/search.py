@@ -44,7 +44,7 @@ from .upper_kernel import compiled_upper_backup
 IMPROVEMENT = 1e-12
 #: Path nodes with this much mass on one state get that corner backed up too.
 CORNER_MASS = 0.5
-#: Models with at least this many states use the compiled sawtooth scan.
+#: Models with at least this many states use the compiled (numba) kernels.
 COMPILED_FROM = 20
 #: The upper bound is swept over the explored graph (:mod:`solver.graph_sweep`) once this
 #: many backups were done since the last sweep, per backed-up node: a sweep costs a few
@@ -121,7 +121,7 @@ class BoundSearch:
         self.backup(self.root)
 
     def _wants_compiled(self) -> bool:
-        """Use (and load now, before the clock starts) the compiled sawtooth scan?
+        """Use (and load now, before the clock starts) the compiled kernels?
 
         Loading numba and the cached kernels takes about a second (compiling them, the first
         time after an install, about 8 s), more than a tiny model needs in total, so models
@@ -146,13 +146,7 @@ class BoundSearch:
         """Bring the node's lower bound and best alpha up to date with the alpha set."""
         tree, gamma = self.tree, self.gamma
         if tree.lower_epoch.raw[node] != gamma.epoch:
-            tree.lower_epoch.raw[node] = gamma.epoch
-            tree.lower_stamp.raw[node] = 0
-            tree.lower.raw[node] = -np.inf
-            tree.best_alpha.raw[node] = -1
-            if tree.is_expanded(node):
-                edges = tree.edges(node)
-                tree.edge_lower.raw[edges] = -np.inf
+            self._restart_lower(np.array([node]))
         start = int(tree.lower_stamp.raw[node])
         if start >= len(gamma):
             return
@@ -411,17 +405,20 @@ class BoundSearch:
         edges, owner = self.tree.edge_table(nodes)
         return edges, owner, np.ones(edges.size, dtype=bool)
 
+    def _restart_lower(self, nodes: np.ndarray) -> None:
+        """Forget the lower bounds cached at ``nodes`` and their edges (pruning moved vectors)."""
+        tree = self.tree
+        tree.lower_epoch.raw[nodes] = self.gamma.epoch
+        tree.lower_stamp.raw[nodes] = 0
+        tree.lower.raw[nodes] = -np.inf
+        tree.best_alpha.raw[nodes] = -1
+        expanded = nodes[tree.edge_start.raw[nodes] >= 0]
+        tree.edge_lower.raw[tree.edge_table(expanded)[0]] = -np.inf
+
     def refresh_lower_many(self, nodes: np.ndarray) -> None:
         """:meth:`refresh_lower` of many nodes, as a few sparse-times-dense products."""
         tree, gamma = self.tree, self.gamma
-        stale = nodes[tree.lower_epoch.raw[nodes] != gamma.epoch]
-        if stale.size:
-            tree.lower_epoch.raw[stale] = gamma.epoch
-            tree.lower_stamp.raw[stale] = 0
-            tree.lower.raw[stale] = -np.inf
-            tree.best_alpha.raw[stale] = -1
-            expanded = stale[tree.edge_start.raw[stale] >= 0]
-            tree.edge_lower.raw[tree.edge_table(expanded)[0]] = -np.inf
+        self._restart_lower(nodes[tree.lower_epoch.raw[nodes] != gamma.epoch])
         todo = nodes[tree.lower_stamp.raw[nodes] < len(gamma)]
         for chunk in np.array_split(todo, max(1, -(-todo.size // REFRESH_CHUNK))):
             if chunk.size == 0:
