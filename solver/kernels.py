@@ -194,14 +194,22 @@ class SolverModel:
                 self._child_slot,
                 self._state_slot,
             )
-            return Successors(
-                support=support,
-                joint=joint,
-                actions=child_ids // n_o,
-                observations=child_ids % n_o,
-                probabilities=probability,
-                rewards=vals @ self.R[idx],
-            )
+        else:
+            support, joint, child_ids, probability = self._children(idx, vals)
+        return Successors(
+            support=support,
+            joint=joint,
+            actions=child_ids // n_o,
+            observations=child_ids % n_o,
+            probabilities=probability,
+            rewards=vals @ self.R[idx],
+        )
+
+    def _children(
+        self, idx: np.ndarray, vals: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(support, joint, child ids a*|O|+o, probabilities)`` with numpy."""
+        n_s, n_o = self.num_states, self.num_observations
         pos, key, weight = gather_rows(*self._t_stack, idx, vals)  # key = a*|S| + s'
         keys, inverse = np.unique(key, return_inverse=True)
         predicted = np.bincount(inverse, weight, minlength=keys.size)
@@ -221,14 +229,7 @@ class SolverModel:
         support, row = np.unique(state, return_inverse=True)
         joint = np.zeros((support.size, child_ids.size))
         joint[row, column] = value
-        return Successors(
-            support=support,
-            joint=joint,
-            actions=child_ids // n_o,
-            observations=child_ids % n_o,
-            probabilities=probability,
-            rewards=vals @ self.R[idx],
-        )
+        return support, joint, child_ids, probability
 
     def successor_belief(
         self, idx: np.ndarray, vals: np.ndarray, action: int, observation: int

@@ -19,8 +19,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache
+from typing import Any
 
 import numpy as np
+
+from .jit import compile_kernel
 
 
 def _scan(
@@ -74,30 +77,14 @@ def _scan(
 
 
 @cache
-def compiled_scan() -> Callable[..., int] | None:
+def compiled_scan() -> Callable[..., Any] | None:
     """The numba-compiled scan, or None when numba is not installed."""
-    try:
-        import numba
-    except ImportError:
-        return None
-    scan = numba.njit(cache=True, nogil=True)(_scan)
-    # the first call loads the cached machine code and numba's type system (about a second);
-    # pay it here, where callers choose to (before a solver starts its clock)
     empty_i, one_f = np.zeros(1, dtype=np.int64), np.zeros(1)
-    scan(
-        empty_i,
-        empty_i[:0],
-        one_f[:0],
-        one_f[:0],
-        0,
-        0,
-        empty_i,
-        np.zeros((1, 1)),
-        one_f,
-        one_f.copy(),
-        empty_i.copy(),
+    return compile_kernel(
+        _scan,
+        *(empty_i, empty_i[:0], one_f[:0], one_f[:0], 0, 0, empty_i),
+        *(np.zeros((1, 1)), one_f, one_f.copy(), empty_i.copy()),
     )
-    return scan
 
 
 def _superfluous(
@@ -162,28 +149,12 @@ def _superfluous(
 
 
 @cache
-def compiled_superfluous() -> Callable[..., int] | None:
+def compiled_superfluous() -> Callable[..., Any] | None:
     """The numba-compiled pair pruning, or None when numba is not installed."""
-    try:
-        import numba
-    except ImportError:
-        return None
-    kernel = numba.njit(cache=True, nogil=True)(_superfluous)
-    # load (or compile) now, not at the first pruning inside a solver's clock
     ptr, one_i, one_f = np.array([0, 1], dtype=np.int64), np.zeros(1, dtype=np.int64), np.ones(1)
     minus = np.full(1, -1, dtype=np.int64)
-    kernel(
-        ptr,
-        one_i,
-        one_f,
-        -one_f,
-        one_f,
-        np.zeros((1, 0)),
-        one_i,
-        minus,
-        minus.copy(),
-        np.ones(1, dtype=np.bool_),
-        1e-10,
-        0,
+    return compile_kernel(
+        _superfluous,
+        *(ptr, one_i, one_f, -one_f, one_f, np.zeros((1, 0)), one_i, minus, minus.copy()),
+        *(np.ones(1, dtype=np.bool_), 1e-10, 0),
     )
-    return kernel

@@ -16,8 +16,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache
+from typing import Any
 
 import numpy as np
+
+from .jit import compile_kernel
 
 
 def _successors(
@@ -127,31 +130,12 @@ def _successors(
 
 
 @cache
-def compiled_successors() -> Callable[..., tuple] | None:
+def compiled_successors() -> Callable[..., Any] | None:
     """The numba-compiled successor kernel, or None when numba is not installed."""
-    try:
-        import numba
-    except ImportError:
-        return None
-    kernel = numba.njit(cache=True, nogil=True)(_successors)
-    # load the cached machine code now, where callers choose to (before a solver's clock)
     ptr, one_i, one_f = np.array([0, 1], dtype=np.int64), np.zeros(1, dtype=np.int64), np.ones(1)
     minus = np.full(1, -1, dtype=np.int64)
-    kernel(
-        ptr,
-        one_i,
-        one_f,
-        ptr,
-        one_i,
-        one_f,
-        one_i,
-        one_f,
-        1,
-        1,
-        1e-10,
-        np.zeros(1),
-        minus,
-        minus.copy(),
-        minus.copy(),
+    return compile_kernel(
+        _successors,
+        *(ptr, one_i, one_f, ptr, one_i, one_f, one_i, one_f, 1, 1, 1e-10),
+        *(np.zeros(1), minus, minus.copy(), minus.copy()),
     )
-    return kernel

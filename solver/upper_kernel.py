@@ -23,8 +23,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from functools import cache
+from typing import Any
 
 import numpy as np
+
+from .jit import compile_kernel
 
 
 def _upper_backup(
@@ -139,36 +142,13 @@ def _upper_backup(
 
 
 @cache
-def compiled_upper_backup() -> Callable[..., tuple[int, int]] | None:
+def compiled_upper_backup() -> Callable[..., Any] | None:
     """The numba-compiled upper backup, or None when numba is not installed."""
-    try:
-        import numba
-    except ImportError:
-        return None
-    backup = numba.njit(cache=True, nogil=True)(_upper_backup)
-    # load the cached machine code now, where callers choose to (before a solver's clock)
     one_i, one_f = np.zeros(1, dtype=np.int64), np.ones(1)
-    backup(
-        one_i,
-        one_f.copy(),
-        one_i.copy(),
-        np.zeros(1, dtype=np.bool_),
-        one_f,
-        one_f,
-        1.0,
-        0.5,
-        np.ones((1, 1)),
-        one_i,
-        one_f,
-        np.full(1, -1, dtype=np.int64),
-        np.array([0, 1], dtype=np.int64),
-        one_i,
-        one_f,
-        -one_f,
-        one_i,
-        one_i,
-        np.full(1, -1, dtype=np.int64),
-        1,
-        np.zeros(1),
+    minus = np.full(1, -1, dtype=np.int64)
+    return compile_kernel(
+        _upper_backup,
+        *(one_i, one_f.copy(), one_i.copy(), np.zeros(1, dtype=np.bool_), one_f, one_f, 1.0, 0.5),
+        *(np.ones((1, 1)), one_i, one_f, minus, np.array([0, 1], dtype=np.int64), one_i, one_f),
+        *(-one_f, one_i, one_i, minus.copy(), 1, np.zeros(1)),
     )
-    return backup
