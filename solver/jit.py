@@ -8,9 +8,9 @@ the caller chooses to (:class:`solver.search.BoundSearch` does it before its clo
 
 Examples
 --------
->>> from solver.sawtooth_kernel import compiled_scan  # compile_kernel(_scan, ...), cached
->>> scan = compiled_scan()
->>> scan is None or callable(scan)
+>>> from solver.upper_kernel import compiled_upper_backup  # compile_kernel(_upper_backup, ...)
+>>> kernel = compiled_upper_backup()
+>>> kernel is None or callable(kernel)
 True
 """
 

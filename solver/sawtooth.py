@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from .growing import GrowingArray
-from .sawtooth_kernel import compiled_scan, compiled_superfluous
+from .sawtooth_kernel import compiled_superfluous
 
 #: A pair is kept only if it is at least this much below what the other pairs give.
 PRUNE_TOLERANCE = 1e-10
@@ -43,14 +43,14 @@ class SawtoothBound:
     planes : numpy.ndarray, shape (k, |S|), optional
         Upper-bound planes (fast-informed bound); ``max_k plane . x`` joins the minimum.
     compiled : bool
-        Use the numba scan of :mod:`solver.sawtooth_kernel` when numba is installed.
+        Prune superfluous pairs with the numba kernel of :mod:`solver.sawtooth_kernel`
+        (:meth:`superfluous`); without it only superseded pairs are dropped.
     """
 
     def __init__(self, corners: np.ndarray, planes: np.ndarray | None, *, compiled: bool = True):
         self.corners = np.asarray(corners, dtype=np.float64)
         self.planes_t = None if planes is None else np.ascontiguousarray(planes.T)
         self.position_scratch = np.full(self.corners.size, -1, dtype=np.int64)
-        self._local = np.empty(self.corners.size, dtype=np.int64)  # scratch of the kernel
         self.compiled = compiled
         self.ptr = GrowingArray(np.int64, [0])
         self.indices = GrowingArray(np.int64)
@@ -124,34 +124,10 @@ class SawtoothBound:
         count = ids.size
         if first >= count:
             return values, self.next_id
-        scan = compiled_scan() if self.compiled else None
-        if scan is not None:
-            self._scan_compiled(scan, support, columns, first, count, values)
-        else:
-            self._scan_numpy(support, columns, first, count, values)
+        self._scan(support, columns, first, count, values)
         return values, self.next_id
 
-    def _scan_compiled(self, scan, support, columns, first, count, values) -> None:  # noqa: ANN001
-        position = self.position_scratch
-        position[support] = np.arange(support.size)
-        try:
-            self.entries_scanned += scan(
-                self.ptr.view(),
-                self.indices.view(),
-                self.data.view(),
-                self.gain.view(),
-                first,
-                count,
-                position,
-                np.ascontiguousarray(columns.T),
-                self.corners[support] @ columns,
-                values,
-                self._local,
-            )
-        finally:
-            position[support] = -1
-
-    def _scan_numpy(self, support, columns, first, count, values) -> None:  # noqa: ANN001
+    def _scan(self, support, columns, first, count, values) -> None:  # noqa: ANN001
         ptr = self.ptr.view()
         lo, hi = int(ptr[first]), int(ptr[count])
         position = self.position_scratch

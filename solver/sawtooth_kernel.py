@@ -1,17 +1,14 @@
-"""Compiled sawtooth scan (numba), used by :class:`solver.sawtooth.SawtoothBound` when present.
+"""Compiled pruning of the sawtooth bound's pairs (numba), used by :class:`SawtoothBound`.
 
-Why compiled: after the incremental caches, the sawtooth scan still took 50-70% of the
-solver's CPU time on Hallway and TagAvoid (cProfile, ``benchmarks/solvers.py``). The numpy
-version must build a ``(pair entries x columns)`` ratio matrix, while most (pair, column)
-combinations are decided by their first entry that is zero in the column; a loop with early
-exits skips that work, as the C++ does. Without numba the numpy version runs instead (same
-results, tested against each other).
+Why compiled: trying a pair against the others means walking, for each of its states, the
+pairs listed under that state, and stopping at the first state a candidate lacks; numpy
+would have to build the full (candidate entries x pairs) ratio matrix. (The sawtooth scan
+itself is compiled inside the upper backup, :mod:`solver.upper_kernel`.)
 
 Examples
 --------
->>> import numpy as np
->>> scan = compiled_scan()
->>> scan is None or callable(scan)
+>>> kernel = compiled_superfluous()
+>>> kernel is None or callable(kernel)
 True
 """
 
@@ -24,67 +21,6 @@ from typing import Any
 import numpy as np
 
 from .jit import compile_kernel
-
-
-def _scan(
-    ptr: np.ndarray,
-    indices: np.ndarray,
-    data: np.ndarray,
-    gain: np.ndarray,
-    first: int,
-    count: int,
-    position: np.ndarray,
-    columns_t: np.ndarray,
-    corner_value: np.ndarray,
-    values: np.ndarray,
-    local: np.ndarray,
-) -> int:  # pragma: no cover - compiled
-    """Lower ``values`` with pairs ``first:count``; returns the pair entries examined."""
-    m = columns_t.shape[0]
-    examined = 0
-    for p in range(first, count):
-        g = gain[p]
-        if g >= 0.0:  # v >= c.b: the pair cannot lower any bound
-            continue
-        lo = ptr[p]
-        hi = ptr[p + 1]
-        n = hi - lo
-        fits = True
-        for k in range(n):
-            row = position[indices[lo + k]]
-            if row < 0:
-                fits = False
-                break
-            local[k] = row
-        examined += n
-        if not fits:
-            continue
-        for c in range(m):
-            phi = np.inf
-            for k in range(n):
-                x = columns_t[c, local[k]]
-                if x <= 0.0:
-                    phi = 0.0
-                    break
-                r = x / data[lo + k]
-                if r < phi:
-                    phi = r
-            if phi > 0.0:
-                v = corner_value[c] + phi * g
-                if v < values[c]:
-                    values[c] = v
-    return examined
-
-
-@cache
-def compiled_scan() -> Callable[..., Any] | None:
-    """The numba-compiled scan, or None when numba is not installed."""
-    empty_i, one_f = np.zeros(1, dtype=np.int64), np.zeros(1)
-    return compile_kernel(
-        _scan,
-        *(empty_i, empty_i[:0], one_f[:0], one_f[:0], 0, 0, empty_i),
-        *(np.zeros((1, 1)), one_f, one_f.copy(), empty_i.copy()),
-    )
 
 
 def _superfluous(

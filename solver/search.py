@@ -36,7 +36,7 @@ from .kernels import SolverModel, Successors
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
 from .sawtooth import SawtoothBound
-from .sawtooth_kernel import compiled_scan, compiled_superfluous
+from .sawtooth_kernel import compiled_superfluous
 from .successor_kernel import compiled_successors
 from .upper_kernel import compiled_upper_backup
 
@@ -129,7 +129,7 @@ class BoundSearch:
         """
         if self.sm.num_states < COMPILED_FROM:
             return False
-        kernels = (compiled_scan, compiled_upper_backup, compiled_successors, compiled_superfluous)
+        kernels = (compiled_upper_backup, compiled_successors, compiled_superfluous)
         return all(kernel() is not None for kernel in kernels)
 
     # -- bounds at nodes ------------------------------------------------------------

@@ -1,6 +1,6 @@
 """Compiled upper-bound backup at one node (numba): the lazy loop of ``backup_upper``.
 
-Why compiled: once the sawtooth scan itself was compiled, the upper backup still cost ~0.4
+Why compiled: with only the sawtooth scan compiled, the upper backup still cost ~0.4
 ms per node on the waiter (44% of the solver's time), most of it Python around three small
 scans per backup: the greedy action changes after its edges are refreshed, so the loop runs
 again, each time building index maps, corner values and Q-values with small numpy calls.

@@ -80,29 +80,6 @@ def test_bounds_stay_sound_on_random_models(
 
 
 @settings(max_examples=25, deadline=None)
-@given(seed=st.integers(0, 10_000), states=st.integers(1, 12), pairs=st.integers(0, 40))
-def test_compiled_and_numpy_sawtooth_scans_agree(seed: int, states: int, pairs: int) -> None:
-    pytest.importorskip("numba")
-    rng = np.random.default_rng(seed)
-    corners = rng.uniform(1.0, 10.0, states)
-    stores = [SawtoothBound(corners, None, compiled=flag) for flag in (True, False)]
-    for _ in range(pairs):
-        size = int(rng.integers(1, states + 1))
-        idx = np.sort(rng.choice(states, size, replace=False))
-        vals = rng.dirichlet(np.ones(size))
-        value = float(corners[idx] @ vals) - rng.uniform(-1.0, 3.0)
-        for store in stores:
-            store.add(idx, vals, value)
-    support = np.sort(rng.choice(states, int(rng.integers(1, states + 1)), replace=False))
-    columns = rng.uniform(0, 1, (support.size, 7)) * (rng.uniform(size=(support.size, 7)) < 0.6)
-    since = int(rng.integers(0, pairs + 1))
-    # cached bounds never exceed the corner term c.x (the base), which both scans rely on
-    previous = stores[0].base(support, columns) - rng.uniform(0.0, 1.0, 7)
-    compiled, numpy_version = (s.evaluate(support, columns, since, previous)[0] for s in stores)
-    np.testing.assert_allclose(compiled, numpy_version, rtol=1e-12, atol=1e-12)
-
-
-@settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 10_000), states=st.integers(1, 8), pairs=st.integers(1, 30))
 def test_pair_pruning_drops_only_pairs_the_others_already_bound(
     seed: int, states: int, pairs: int

@@ -59,11 +59,14 @@ def test_the_same_seed_gives_the_same_search() -> None:
     assert _bounds_after_trials(2) == _bounds_after_trials(2)
 
 
-def test_the_compiled_upper_backup_matches_the_python_one() -> None:
-    model = random_model(30, 3, 4, seed=8, discount=0.95)
+@pytest.mark.parametrize(("seed", "states"), [(8, 30), (3, 45), (21, 24)])
+def test_the_compiled_upper_backup_matches_the_python_one(seed: int, states: int) -> None:
+    # the compiled backup also holds the only compiled sawtooth scan: this compares it with
+    # SawtoothBound.evaluate's numpy scan over whole searches
+    model = random_model(states, 3, 4, seed=seed, discount=0.95)
     runs = []
     for compiled in (True, False):
-        search = SARSOP(model, seed=8)
+        search = SARSOP(model, seed=seed)
         if not compiled:
             search._upper_kernel = None
         elif search._upper_kernel is None:
