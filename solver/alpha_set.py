@@ -70,7 +70,7 @@ class AlphaSet:
         if start >= count:
             m = columns.shape[1]
             return np.full(m, -np.inf), np.full(m, -1, dtype=np.int64)
-        block = self.vectors_t.rows(support)[:, start:count]
+        block = self.vectors_t.rows(support, start)[:, : count - start]
         self.entries_scanned += block.size
         scores = columns.T @ block  # (m, K')
         best = np.argmax(scores, axis=1)

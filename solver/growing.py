@@ -97,9 +97,9 @@ class GrowingMatrix:
         """The filled columns (a view)."""
         return self._data[:, : self._size]
 
-    def rows(self, index: np.ndarray) -> np.ndarray:
-        """``view()[index]`` (a gathered copy), cheap because storage is row-major."""
-        return self._data[index, : self._size]
+    def rows(self, index: np.ndarray, start: int = 0) -> np.ndarray:
+        """``view()[index, start:]`` (a gathered copy), cheap because storage is row-major."""
+        return self._data[index, start : self._size]
 
     def replace(self, columns: np.ndarray) -> None:
         """Replace the content by the columns of ``columns`` (after pruning)."""

@@ -31,6 +31,7 @@ from compiler.model import Model
 from .alpha_set import AlphaSet
 from .belief_tree import BeliefTree
 from .bounds import blind_lower_bound, fast_informed_bound
+from .face_grid import FaceGrid
 from .graph_sweep import sweep_upper
 from .kernels import SolverModel, Successors
 from .policy import AlphaVectorPolicy, BoundsHistory
@@ -87,11 +88,21 @@ class BoundSearch:
         Seed of the solver's random generator (tie breaking, sampling).
     progress : callable, optional
         Receives a :class:`~solver.progress.ProgressEvent` after each trial.
+    face_grid : bool
+        Start from the grid bound of :mod:`solver.face_grid` too, where the model's beliefs
+        stay on few small faces (it is skipped otherwise).
     """
 
     method = "search"
 
-    def __init__(self, model: Model, *, seed: int = 0, progress: ProgressCallback | None = None):
+    def __init__(
+        self,
+        model: Model,
+        *,
+        seed: int = 0,
+        progress: ProgressCallback | None = None,
+        face_grid: bool = True,
+    ):
         started = time.perf_counter()
         self.model = model
         self.sm = SolverModel(model)
@@ -106,6 +117,7 @@ class BoundSearch:
         self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=compiled)
         self._upper_kernel = compiled_upper_backup() if compiled else None
         self.sm.use_compiled(compiled_successors() if compiled else None)
+        self.grid = FaceGrid.build(self.sm, self.fib) if face_grid else None
         self.tree = BeliefTree(self.sm)
         self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
         self.backups = 0
@@ -206,7 +218,10 @@ class BoundSearch:
         edges = tree.edges(node)
         stamps = tree.edge_upper_stamp.raw[edges]
         if stamps.size and stamps[0] < 0:  # first visit: corner and plane terms of every edge
-            tree.edge_upper.raw[edges] = self.upper.base(succ.support, succ.joint)
+            first = self.upper.base(succ.support, succ.joint)
+            if self.grid is not None:
+                np.minimum(first, self.grid.evaluate(succ.support, succ.joint), out=first)
+            tree.edge_upper.raw[edges] = first
             stamps[:] = 0
         if self._upper_kernel is not None:
             action, q_upper = self._refresh_compiled(node, succ)
