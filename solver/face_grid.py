@@ -59,7 +59,7 @@ MAX_POINTS_PER_FACE = 1_000
 #: No grid when the closure holds more faces than this ...
 MAX_FACES = 2_000
 #: ... or a face larger than this (a grid of useful resolution would not fit the budget).
-MAX_FACE_STATES = 16
+MAX_FACE_STATES = 10
 #: Value iteration stops once no grid value moves by more than this ...
 TOLERANCE = 1e-7
 #: ... or after this many sweeps (every iterate is a valid bound).
@@ -99,32 +99,39 @@ def support_closure(
     >>> [face.tolist() for face in support_closure(sm, np.array([0]))]
     [[0], [1], [0, 1]]
     """
-    reachable = [(t > 0).tocsr() for t in sm.T]
-    observable = [(o > 0).tocsr() for o in sm.O]
+    reachable = [_pattern(t) for t in sm.T]
+    observable = [_pattern(o) for o in sm.O]
     first = tuple(int(s) for s in start)
     if len(first) > max_face_states:
         return None
     seen = {first}
     todo = [first]
     while todo:
-        face = np.array(todo.pop(), dtype=np.int64)
-        for action in range(sm.num_actions):
-            landing = np.unique(reachable[action][face].indices)
-            seen_by = observable[action][landing].tocsc()
-            for observation in range(sm.num_observations):
-                rows = seen_by.indices[
-                    seen_by.indptr[observation] : seen_by.indptr[observation + 1]
-                ]
-                if rows.size == 0:
+        face = todo.pop()
+        for (t_ptr, t_idx), (o_ptr, o_idx) in zip(reachable, observable, strict=True):
+            landing = np.unique(np.concatenate([t_idx[t_ptr[s] : t_ptr[s + 1]] for s in face]))
+            lengths = o_ptr[landing + 1] - o_ptr[landing]
+            observations = np.concatenate([o_idx[o_ptr[s] : o_ptr[s + 1]] for s in landing])
+            states = np.repeat(landing, lengths)
+            order = np.lexsort((states, observations))
+            observations, states = observations[order], states[order]
+            cuts = np.flatnonzero(np.diff(observations)) + 1
+            for child in np.split(states, cuts):
+                key = tuple(child.tolist())
+                if key in seen:
                     continue
-                child = tuple(int(s) for s in landing[np.sort(rows)])
-                if child in seen:
-                    continue
-                if len(child) > max_face_states or len(seen) >= max_faces:
+                if len(key) > max_face_states or len(seen) >= max_faces:
                     return None
-                seen.add(child)
-                todo.append(child)
+                seen.add(key)
+                todo.append(key)
     return [np.array(face, dtype=np.int64) for face in sorted(seen, key=lambda f: (len(f), f))]
+
+
+def _pattern(matrix: sp.spmatrix) -> tuple[np.ndarray, np.ndarray]:
+    """``(indptr, indices)`` of the non-zeros of a sparse matrix, row by row."""
+    csr = sp.csr_matrix(matrix)
+    csr.eliminate_zeros()
+    return csr.indptr, csr.indices.astype(np.int64)
 
 
 def compositions(total: int, parts: int) -> np.ndarray:
