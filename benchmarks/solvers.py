@@ -4,7 +4,9 @@ For every (model, method) it runs ``solver.solve`` in a fresh subprocess (so tha
 memory is that run's) with a time limit and prints one table row: |S|, |A|, |O|, method,
 seconds, lower and upper bound at b0, alpha vectors, peak memory, SARSOP's reference lower
 bound from ``../shared/benchmarks/REFERENCE.md`` and the first time our lower bound came
-within 1% of it.
+within 1% of it, the seconds of the initial bounds (before the solver's clock; the face grid
+of ``solver.face_grid`` is built there), the final gap in percent of ``|lower|`` and the
+first time the gap fell below 1%.
 
 Usage::
 
@@ -51,6 +53,9 @@ COLUMNS = [
     ("peak_mb", 8, ".0f"),
     ("reference", 10, ".6g"),
     ("s_to_1pct", 9, ".2f"),
+    ("init_s", 6, ".2f"),
+    ("gap_pct", 7, ".2f"),
+    ("s_to_gap_1pct", 9, ".2f"),
     ("sarsop_s_to_1pct", 9, ""),
     ("cpp_s_to_1pct", 9, ".2f"),
     ("ratio", 6, ".2f"),
@@ -101,6 +106,8 @@ def resolve_models(names: list[str]) -> list[Path]:
 
 def run_one(model_path: str, method: str, timeout: float, reference: float | None) -> dict:
     """Solve one model with one method in this process; returns the row as a dict."""
+    import numpy as np
+
     from compiler.io import load_model
     from solver import solve
 
@@ -113,6 +120,9 @@ def run_one(model_path: str, method: str, timeout: float, reference: float | Non
     if reference is not None:
         ok = history[:, 1] >= reference - 0.01 * abs(reference)
         reached = float(history[ok, 0][0]) if ok.any() else None
+    gap = history[:, 2] - history[:, 1]
+    within = gap <= 0.01 * np.abs(history[:, 1])
+    scale = max(abs(policy.lower), 1e-12)
     return {
         "model": Path(model_path).name,
         "S": model.num_states,
@@ -126,6 +136,10 @@ def run_one(model_path: str, method: str, timeout: float, reference: float | Non
         "alphas": policy.num_vectors,
         "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "s_to_1pct": reached,
+        "init_s": policy.info.get("time_shares", {}).get("initial bounds", 0.0)
+        * float(policy.info.get("seconds", 0.0)),
+        "gap_pct": 100.0 * (policy.upper - policy.lower) / scale,
+        "s_to_gap_1pct": float(history[within, 0][0]) if within.any() else None,
         "info": policy.info,
     }
 
