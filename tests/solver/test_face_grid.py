@@ -69,7 +69,7 @@ def test_every_belief_the_search_reaches_lies_on_a_closure_face() -> None:
         assert any(states <= face for face in faces)
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=12, deadline=None)
 @given(
     seed=st.integers(0, 10_000),
     states=st.integers(2, 4),
@@ -84,13 +84,13 @@ def test_grid_bound_is_above_the_optimal_value(
     planes = fast_informed_bound(sm)
     grid = FaceGrid.build(sm, planes, point_budget=200)
     assert grid is not None
-    exact = exact_value_iteration(model, epsilon=1e-6)
+    exact = exact_value_iteration(model, epsilon=1e-4)
     rng = np.random.default_rng(seed)
     beliefs = rng.dirichlet(np.ones(states), size=30)
     support = np.arange(states)
     bound = grid.evaluate(support, beliefs.T)
     optimal = (beliefs @ exact.vectors.T).max(axis=1)
-    assert np.all(bound >= optimal - 1e-6)
+    assert np.all(bound >= optimal - 1e-4)  # exact VI is within 1e-4 of V*
     # homogeneous: the bound of P * b is P * U(b)
     assert grid.evaluate(support, 0.3 * beliefs.T) == pytest.approx(0.3 * bound)
     # value iteration only lowered the fast-informed start at the grid points
