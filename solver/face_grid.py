@@ -320,7 +320,7 @@ class FaceGrid:
         ----------
         column, states, mass : numpy.ndarray, equal length
             Entry ``i`` puts ``mass[i] > 0`` on state ``states[i]`` of belief ``column[i]``;
-            entries are sorted by belief (``column`` non-decreasing, from 0, none missing).
+            entries are sorted by belief (``column`` non-decreasing).
 
         Returns
         -------
@@ -346,8 +346,12 @@ class FaceGrid:
             entries = np.flatnonzero(face_of_belief[belief_of_entry] == face)
             face_states, r = self.faces[face], self.resolutions[face]
             row = np.searchsorted(beliefs, belief_of_entry[entries])
+            position = np.searchsorted(face_states, states[entries])
+            position = np.minimum(position, face_states.size - 1)
+            off_face = np.zeros(beliefs.size, dtype=bool)  # only if two supports' keys collide
+            off_face[row[face_states[position] != states[entries]]] = True
             x = np.zeros((beliefs.size, face_states.size))
-            x[row, np.searchsorted(face_states, states[entries])] = mass[entries]
+            x[row, position] = mass[entries]
             total = x.sum(axis=1)
             counts, weights = freudenthal(x / total[:, None], r)
             table = self._tables[face]
@@ -355,8 +359,8 @@ class FaceGrid:
             ids = table[codes]
             used = weights > MIN_WEIGHT
             inside = (counts >= 0).all(axis=2) & (counts.sum(axis=2) == r) & (ids >= 0)
-            used &= (inside | ~used).all(axis=1)[:, None]  # rounding may push a row off
-            out_belief.append(np.broadcast_to(beliefs[:, None], used.shape)[used])
+            used &= ((inside | ~used).all(axis=1) & ~off_face)[:, None]  # rounding, collisions
+            out_belief.append(np.broadcast_to(column[starts][beliefs][:, None], used.shape)[used])
             out_point.append(ids[used])
             out_weight.append((weights * total[:, None])[used])
         if not out_belief:

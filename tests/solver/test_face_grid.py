@@ -111,6 +111,10 @@ def test_a_belief_off_every_face_gets_no_grid_value() -> None:
     grid = FaceGrid.build(sm, fast_informed_bound(sm))
     faces = [face.tolist() for face in grid.faces]
     assert faces == [[0], [1], [0, 1]]
+    # beliefs keep their own numbers when some numbers are absent
+    belief, _, weight = grid.vertices(np.array([0, 2, 2]), np.array([0, 0, 1]), np.ones(3))
+    assert sorted(set(belief.tolist())) == [0, 2]
+    assert np.bincount(belief, weight).tolist() == [1.0, 0.0, 2.0]
     restricted = FaceGrid(grid.faces[:1], grid.resolutions[:1], 2)
     bound = restricted.evaluate(np.array([0, 1]), np.array([[0.0, 0.5], [1.0, 0.5]]))
     assert np.isinf(bound).all()
