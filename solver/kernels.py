@@ -149,12 +149,22 @@ class SolverModel:
         self.b0 = model.b0 / model.b0.sum()
         self.T = [t.tocsr() for t in model.T]
         self.O = [o.tocsr() for o in model.O]
+        # int64 index arrays throughout: the compiled kernels are warmed up (and cached) for
+        # int64, and scipy's int32 would make the first real call compile a second version
         stacked_t = sp.hstack(self.T, format="csr")
         stacked_t.sort_indices()
-        self._t_stack = (stacked_t.indptr, stacked_t.indices.astype(np.int64), stacked_t.data)
+        self._t_stack = (
+            stacked_t.indptr.astype(np.int64),
+            stacked_t.indices.astype(np.int64),
+            stacked_t.data,
+        )
         stacked_o = sp.vstack(self.O, format="csr")
         stacked_o.sort_indices()
-        self._o_stack = (stacked_o.indptr, stacked_o.indices.astype(np.int64), stacked_o.data)
+        self._o_stack = (
+            stacked_o.indptr.astype(np.int64),
+            stacked_o.indices.astype(np.int64),
+            stacked_o.data,
+        )
         # per-action observation entries as (row, column, probability) for the alpha backup
         self._o_entries = []
         for o_a in self.O:
