@@ -117,7 +117,9 @@ class BoundSearch:
         self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=compiled)
         self._upper_kernel = compiled_upper_backup() if compiled else None
         self.sm.use_compiled(compiled_successors() if compiled else None)
+        grid_started = time.perf_counter()
         self.grid = FaceGrid.build(self.sm, self.fib) if face_grid else None
+        self._grid_seconds = time.perf_counter() - grid_started
         self.tree = BeliefTree(self.sm)
         self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
         self.backups = 0
@@ -537,6 +539,14 @@ class BoundSearch:
             "alpha_entries_scanned_per_backup": self.gamma.entries_scanned / max(self.backups, 1),
             "pair_entries_scanned_per_backup": self.upper.entries_scanned / max(self.backups, 1),
             "time_shares": {k: v / total for k, v in sorted(self.timer.shares.items())},
+            "face_grid": None
+            if self.grid is None
+            else {
+                "faces": self.grid.num_faces,
+                "points": self.grid.num_points,
+                "sweeps": self.grid.sweeps,
+                "seconds": self._grid_seconds,  # part of the initial bounds
+            },
         }
 
     def policy(self, *, interrupted: bool = False) -> AlphaVectorPolicy:

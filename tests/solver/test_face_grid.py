@@ -134,3 +134,5 @@ def test_the_search_starts_lower_with_the_grid_and_stays_sound() -> None:
     policy = with_grid.run(timeout=10.0, target_gap=1e-3)
     assert policy.lower <= TIGER_VALUE + 1e-6 <= policy.upper + 2e-6
     assert policy.upper - policy.lower <= 1e-3
+    assert policy.info["face_grid"]["faces"] == 1 and policy.info["face_grid"]["points"] == 100
+    assert without.policy().info["face_grid"] is None
