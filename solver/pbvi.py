@@ -41,7 +41,7 @@ class PBVI(PointBasedRun):
         Sweeps over the set between two expansions.
     max_beliefs : int
         The set stops growing at this size.
-    seed, progress
+    seed, progress, face_grid
         As for every solver.
     """
 
@@ -55,8 +55,9 @@ class PBVI(PointBasedRun):
         max_beliefs: int = 4000,
         seed: int = 0,
         progress: ProgressCallback | None = None,
+        face_grid: bool = True,
     ):
-        super().__init__(model, seed=seed, progress=progress)
+        super().__init__(model, seed=seed, progress=progress, face_grid=face_grid)
         self.sweeps = backups_per_expansion
         self.max_beliefs = max_beliefs
         self.beliefs = [self.sm.b0.copy()]
@@ -86,13 +87,15 @@ class PBVI(PointBasedRun):
         self.iterations += 1
         return True
 
-    def expand(self) -> None:
-        """Add, for each belief, its simulated successor farthest from the set."""
+    def expand(self, deadline: float = float("inf")) -> None:
+        """Add, for each belief, its simulated successor farthest from the set (until deadline)."""
         sm, rng = self.sm, self.rng
         current = np.vstack(self.beliefs)
         added = []
         for belief in list(self.beliefs):
             if len(self.beliefs) + len(added) >= self.max_beliefs:
+                break
+            if time.perf_counter() >= deadline:
                 break
             candidates = []
             for action in range(sm.num_actions):
@@ -130,21 +133,24 @@ class PBVI(PointBasedRun):
                     self.record(len(self.beliefs))
                 if time.perf_counter() < deadline:
                     before = len(self.beliefs)
-                    self.expand()
+                    self.expand(deadline)
                     tolerance = target_gap * (1.0 - self.sm.discount)
-                    if len(self.beliefs) == before and self.sweeps_converged(tolerance):
+                    if len(self.beliefs) == before and self.sweeps_converged(tolerance, deadline):
                         break
         except KeyboardInterrupt:
             interrupted = True
         return self.policy(len(self.beliefs), interrupted=interrupted)
 
-    def sweeps_converged(self, tolerance: float) -> bool:
+    def sweeps_converged(self, tolerance: float, deadline: float = float("inf")) -> bool:
         """True when one more sweep raises no belief's value by ``tolerance`` or more.
+
+        False when the deadline cuts that sweep short.
 
         With ``tolerance = target_gap (1 - discount)`` the values over the (final) set are
         within ``target_gap`` of the fixed point the sweeps converge to.
         """
         matrix = belief_matrix(self.beliefs, self.sm.num_states)
         before = self.value_at(matrix)
-        self.sweep(float("inf"))
+        if not self.sweep(deadline):
+            return False
         return bool(np.max(self.value_at(matrix) - before) < tolerance)

@@ -88,7 +88,7 @@ class Perseus(PointBasedRun):
         Size of the belief set.
     horizon : int
         Length of each random walk.
-    seed, progress
+    seed, progress, face_grid
         As for every solver.
     """
 
@@ -102,8 +102,9 @@ class Perseus(PointBasedRun):
         horizon: int = 30,
         seed: int = 0,
         progress: ProgressCallback | None = None,
+        face_grid: bool = True,
     ):
-        super().__init__(model, seed=seed, progress=progress)
+        super().__init__(model, seed=seed, progress=progress, face_grid=face_grid)
         self.beliefs = random_beliefs(self, num_beliefs, horizon)
         self.matrix = belief_matrix(self.beliefs, self.sm.num_states)
         self.cache = SuccessorCache(self.sm)

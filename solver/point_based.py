@@ -1,8 +1,9 @@
 """What PBVI and Perseus share: point backups over a fixed belief set, and the run frame.
 
 Both keep only a lower bound (alpha vectors from the blind policies on); the history still
-reports an upper bound at the initial belief, the fast-informed bound, so that
-``lower <= upper`` can be checked for every method.
+reports an upper bound at the initial belief, the fast-informed bound or, where beliefs stay
+on few small faces, the tighter grid bound of :mod:`solver.face_grid`, so that ``lower <=
+upper`` can be checked for every method.
 
 Examples
 --------
@@ -25,9 +26,15 @@ from compiler.model import Model
 
 from .alpha_set import AlphaSet
 from .bounds import blind_lower_bound, fast_informed_bound
+from .face_grid import FaceGrid
 from .kernels import SolverModel, Successors, sparse_belief
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
+from .successor_kernel import compiled_successors
+
+#: Models with at least this many states build children with the compiled kernel (as the
+#: search solvers do, :data:`solver.search.COMPILED_FROM`).
+COMPILED_FROM = 20
 
 
 def point_backup(
@@ -121,18 +128,34 @@ class PointBasedRun:
     model : Model
     seed : int
     progress : callable, optional
+    face_grid : bool
+        Report the grid bound as the upper bound where there is one.
     """
 
     method = "point-based"
 
-    def __init__(self, model: Model, *, seed: int = 0, progress: ProgressCallback | None = None):
+    def __init__(
+        self,
+        model: Model,
+        *,
+        seed: int = 0,
+        progress: ProgressCallback | None = None,
+        face_grid: bool = True,
+    ):
         self.sm = SolverModel(model)
         self.rng = np.random.default_rng(seed)
         self.progress = progress
         self.gamma = AlphaSet(self.sm.num_states)
         for action, alpha in enumerate(blind_lower_bound(self.sm)):
             self.gamma.add(alpha, action)
-        self.upper = float((fast_informed_bound(self.sm) @ self.sm.b0).max())
+        if self.sm.num_states >= COMPILED_FROM:  # same children, bit for bit (tested)
+            self.sm.use_compiled(compiled_successors())
+        fib = fast_informed_bound(self.sm)
+        self.upper = float((fib @ self.sm.b0).max())
+        grid = FaceGrid.build(self.sm, fib) if face_grid else None
+        if grid is not None:
+            idx, vals = sparse_belief(self.sm.b0)
+            self.upper = min(self.upper, float(grid.evaluate(idx, vals[:, None])[0]))
         self.history = BoundsHistory()
         self.backups = 0
         self.iterations = 0

@@ -52,8 +52,9 @@ def solve(
         Ctrl-C returns it too.
     target_gap : float
         Stop once ``upper - lower`` at the initial belief is at most this (absolute, as
-        SARSOP's ``--precision``). PBVI and Perseus report the fast-informed bound as their
-        upper bound, so for them this rarely ends the run.
+        SARSOP's ``--precision``). PBVI and Perseus report a fixed upper bound (the
+        fast-informed one, or the grid bound of :mod:`solver.face_grid` where beliefs stay
+        on few small faces), so for them this rarely ends the run.
     seed : int
         Seed of the solver's random choices.
     progress : callable, optional

@@ -14,6 +14,8 @@ from solver.exact import exact_value_iteration
 from solver.face_grid import FaceGrid, compositions, freudenthal, support_closure
 from solver.hsvi import HSVI
 from solver.kernels import SolverModel
+from solver.pbvi import PBVI
+from solver.perseus import Perseus
 from solver.sarsop import SARSOP
 from solver.testing_models import TIGER_VALUE, doorbell, random_model, tiger
 
@@ -136,3 +138,10 @@ def test_the_search_starts_lower_with_the_grid_and_stays_sound() -> None:
     assert policy.upper - policy.lower <= 1e-3
     assert policy.info["face_grid"]["faces"] == 1 and policy.info["face_grid"]["points"] == 100
     assert without.policy().info["face_grid"] is None
+
+
+def test_pbvi_and_perseus_report_the_grid_bound() -> None:
+    fib_root = float((fast_informed_bound(SolverModel(tiger())) @ np.array([0.5, 0.5])).max())
+    for method in (PBVI, Perseus):
+        assert TIGER_VALUE <= method(tiger()).upper < TIGER_VALUE + 0.02 < fib_root
+        assert method(tiger(), face_grid=False).upper == pytest.approx(fib_root)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from solver.pbvi import MIN_DISTANCE, PBVI
@@ -19,6 +21,20 @@ def test_pbvi_expansion_adds_distinct_probability_vectors() -> None:
     gaps = np.abs(beliefs[:, None, :] - beliefs[None, :, :]).sum(axis=2)
     np.fill_diagonal(gaps, np.inf)
     assert gaps.min() > MIN_DISTANCE
+
+
+def test_pbvi_expansion_and_convergence_check_stop_at_the_deadline() -> None:
+    # the anytime contract: neither may run past the solver's timeout (they used to run
+    # to completion, which overran a 10 s timeout on the waiter by 9 s)
+    run = PBVI(random_model(6, 3, 3, seed=4), seed=4)
+    past = time.perf_counter() - 1.0
+    run.expand(past)
+    assert len(run.beliefs) == 1
+    vectors = run.gamma.vectors_t.view().copy()
+    assert run.sweeps_converged(1e-9, past) is False
+    assert np.array_equal(run.gamma.vectors_t.view(), vectors)  # the cut sweep changed nothing
+    run.expand()
+    assert len(run.beliefs) > 1
 
 
 def test_pbvi_sweeps_never_lower_the_value_of_a_set_belief() -> None:
