@@ -51,7 +51,7 @@ import scipy.sparse as sp
 from .kernels import SolverModel
 
 #: Grid points per state of the model (the budget is ``min(MAX_POINTS, this * |S|)``).
-POINTS_PER_STATE = 50
+POINTS_PER_STATE = 150
 #: Most grid points of one model (the waiter's 200 states get 10,000, built in about 2 s).
 MAX_POINTS = 10_000
 #: Most points on one face (more would only refine 2-state faces that are already fine).
@@ -59,7 +59,7 @@ MAX_POINTS_PER_FACE = 1_000
 #: No grid when the closure holds more faces than this ...
 MAX_FACES = 2_000
 #: ... or a face larger than this (a grid of useful resolution would not fit the budget).
-MAX_FACE_STATES = 10
+MAX_FACE_STATES = 12
 #: Value iteration stops once no grid value moves by more than this ...
 TOLERANCE = 1e-7
 #: ... or after this many sweeps (every iterate is a valid bound).
@@ -111,6 +111,8 @@ def support_closure(
         for (t_ptr, t_idx), (o_ptr, o_idx) in zip(reachable, observable, strict=True):
             landing = np.unique(np.concatenate([t_idx[t_ptr[s] : t_ptr[s + 1]] for s in face]))
             lengths = o_ptr[landing + 1] - o_ptr[landing]
+            if not lengths.any():  # no observation is possible there: no children
+                continue
             observations = np.concatenate([o_idx[o_ptr[s] : o_ptr[s + 1]] for s in landing])
             states = np.repeat(landing, lengths)
             order = np.lexsort((states, observations))

@@ -9,7 +9,7 @@ Examples
 --------
 >>> from solver.testing_models import tiger
 >>> policy = PBVI(tiger()).run(timeout=5.0, target_gap=1e-3)
->>> bool(19.0 < policy.lower <= 19.3714 < policy.upper)
+>>> bool(19.0 < policy.lower <= 19.3711 <= policy.upper)  # the grid bound: 19.37137
 True
 """
 

@@ -6,11 +6,12 @@ from math import comb
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 
+from compiler.io import load_model
 from solver.bounds import fast_informed_bound
-from solver.exact import exact_value_iteration
+from solver.exact import ExactSolverLimit, exact_value_iteration
 from solver.face_grid import FaceGrid, compositions, freudenthal, support_closure
 from solver.hsvi import HSVI
 from solver.kernels import SolverModel
@@ -18,6 +19,7 @@ from solver.pbvi import PBVI
 from solver.perseus import Perseus
 from solver.sarsop import SARSOP
 from solver.testing_models import TIGER_VALUE, doorbell, random_model, tiger
+from tests.conftest import BENCHMARK_MODELS, needs_shared
 
 
 @pytest.mark.parametrize(("total", "parts"), [(1, 1), (4, 1), (3, 2), (5, 3), (4, 5)])
@@ -86,7 +88,10 @@ def test_grid_bound_is_above_the_optimal_value(
     planes = fast_informed_bound(sm)
     grid = FaceGrid.build(sm, planes, point_budget=200)
     assert grid is not None
-    exact = exact_value_iteration(model, epsilon=1e-4)
+    try:
+        exact = exact_value_iteration(model, epsilon=1e-4, max_vectors=200)
+    except ExactSolverLimit:
+        reject()  # the oracle cannot solve this one exactly: not a case for the test
     rng = np.random.default_rng(seed)
     beliefs = rng.dirichlet(np.ones(states), size=30)
     support = np.arange(states)
@@ -136,7 +141,7 @@ def test_the_search_starts_lower_with_the_grid_and_stays_sound() -> None:
     policy = with_grid.run(timeout=10.0, target_gap=1e-3)
     assert policy.lower <= TIGER_VALUE + 1e-6 <= policy.upper + 2e-6
     assert policy.upper - policy.lower <= 1e-3
-    assert policy.info["face_grid"]["faces"] == 1 and policy.info["face_grid"]["points"] == 100
+    assert policy.info["face_grid"]["faces"] == 1 and policy.info["face_grid"]["points"] == 300
     assert without.policy().info["face_grid"] is None
 
 
@@ -145,3 +150,16 @@ def test_pbvi_and_perseus_report_the_grid_bound() -> None:
     for method in (PBVI, Perseus):
         assert TIGER_VALUE <= method(tiger()).upper < TIGER_VALUE + 0.02 < fib_root
         assert method(tiger(), face_grid=False).upper == pytest.approx(fib_root)
+
+
+@needs_shared
+def test_a_model_with_dead_end_states_gets_a_sound_grid() -> None:
+    # mini-hall2 has three states whose T rows are empty under some action: their landing
+    # set is empty (the closure used to fail there)
+    model = load_model(BENCHMARK_MODELS / "mini-hall2.pomdp")
+    sm = SolverModel(model)
+    grid = FaceGrid.build(sm, fast_informed_bound(sm))
+    assert grid is not None and grid.num_faces > 1
+    search = SARSOP(model)
+    policy = search.run(timeout=2.0, target_gap=1e-3)
+    assert policy.lower <= policy.upper + 1e-9
