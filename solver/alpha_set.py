@@ -41,6 +41,21 @@ class AlphaSet:
         self.epoch = 0
         self.entries_scanned = 0
 
+    @classmethod
+    def of_vectors(cls, vectors: np.ndarray) -> AlphaSet:
+        """A set holding the rows of ``vectors`` (shape ``(|A|, |S|)``), row ``a`` for action ``a``.
+
+        Examples
+        --------
+        >>> gamma = AlphaSet.of_vectors(np.array([[1.0, 0.0], [0.0, 1.0]]))
+        >>> len(gamma), gamma.actions.view().tolist()
+        (2, [0, 1])
+        """
+        gamma = cls(vectors.shape[1])
+        for action, alpha in enumerate(vectors):
+            gamma.add(alpha, action)
+        return gamma
+
     def __len__(self) -> int:
         return len(self.actions)
 

@@ -145,9 +145,7 @@ class PointBasedRun:
         self.sm = SolverModel(model)
         self.rng = np.random.default_rng(seed)
         self.progress = progress
-        self.gamma = AlphaSet(self.sm.num_states)
-        for action, alpha in enumerate(blind_lower_bound(self.sm)):
-            self.gamma.add(alpha, action)
+        self.gamma = AlphaSet.of_vectors(blind_lower_bound(self.sm))
         if self.sm.num_states >= COMPILED_FROM:  # same children, bit for bit (tested)
             self.sm.use_compiled(compiled_successors())
         fib = fast_informed_bound(self.sm)

@@ -109,9 +109,7 @@ class BoundSearch:
         self.rng = np.random.default_rng(seed)
         self.progress = progress
         self.timer = Timer()
-        self.gamma = AlphaSet(self.sm.num_states)
-        for action, alpha in enumerate(blind_lower_bound(self.sm)):
-            self.gamma.add(alpha, action)
+        self.gamma = AlphaSet.of_vectors(blind_lower_bound(self.sm))
         self.fib = fast_informed_bound(self.sm)
         compiled = self._wants_compiled()
         self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=compiled)
