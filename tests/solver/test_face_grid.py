@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given, reject, settings
 from hypothesis import strategies as st
 
+from compiler.errors import PomdpcWarning
 from compiler.io import load_model
 from solver.bounds import fast_informed_bound
 from solver.exact import ExactSolverLimit, exact_value_iteration
@@ -154,9 +155,10 @@ def test_pbvi_and_perseus_report_the_grid_bound() -> None:
 
 @needs_shared
 def test_a_model_with_dead_end_states_gets_a_sound_grid() -> None:
-    # mini-hall2 has three states whose T rows are empty under some action: their landing
-    # set is empty (the closure used to fail there)
-    model = load_model(BENCHMARK_MODELS / "mini-hall2.pomdp")
+    # mini-hall2's state s12 has no outgoing transitions (empty T rows): a face holding
+    # only it lands nowhere (the closure used to fail there)
+    with pytest.warns(PomdpcWarning, match="no outgoing transitions"):
+        model = load_model(BENCHMARK_MODELS / "mini-hall2.pomdp")
     sm = SolverModel(model)
     grid = FaceGrid.build(sm, fast_informed_bound(sm))
     assert grid is not None and grid.num_faces > 1
