@@ -42,6 +42,7 @@ True
 
 from __future__ import annotations
 
+import time
 from itertools import combinations
 from math import comb
 
@@ -240,7 +241,6 @@ class FaceGrid:
     def __init__(self, faces: list[np.ndarray], resolutions: list[int], num_states: int):
         self.faces = faces
         self.resolutions = resolutions
-        self.num_states = num_states
         rng = np.random.default_rng(12345)
         # sums of random 64-bit keys identify a support (wrapping sums; a collision between
         # two supports has probability ~2^-64)
@@ -254,7 +254,6 @@ class FaceGrid:
             ),
             shape=(len(faces), num_states),
         )
-        self._sizes = np.array([f.size for f in faces])
         self._point_of: dict[bytes, int] = {}
         self._point_states: list[np.ndarray] = []
         self._point_values: list[np.ndarray] = []
@@ -263,6 +262,7 @@ class FaceGrid:
             self._face_of_key[int(self._state_keys[face].sum())] = number
         self.values = np.full(len(self._point_states), np.inf)
         self.sweeps = 0
+        self.seconds = 0.0  # to build, value iteration included
 
     @property
     def num_faces(self) -> int:
@@ -273,6 +273,15 @@ class FaceGrid:
     def num_points(self) -> int:
         """Number of distinct grid points (shared sub-face points counted once)."""
         return len(self._point_states)
+
+    def summary(self) -> dict[str, int | float]:
+        """``faces``, ``points``, ``sweeps`` and build ``seconds`` (for ``policy.info``)."""
+        return {
+            "faces": self.num_faces,
+            "points": self.num_points,
+            "sweeps": self.sweeps,
+            "seconds": self.seconds,
+        }
 
     def point(self, index: int) -> tuple[np.ndarray, np.ndarray]:
         """Grid point ``index`` as a sparse belief ``(states, probabilities)``."""
@@ -309,7 +318,8 @@ class FaceGrid:
         if face is None:
             inside = np.asarray(self._membership[:, states].sum(axis=1)).ravel() == states.size
             candidates = np.flatnonzero(inside)
-            face = int(candidates[np.argmin(self._sizes[candidates])]) if candidates.size else -1
+            sizes = np.diff(self._membership.indptr)[candidates]
+            face = int(candidates[np.argmin(sizes)]) if candidates.size else -1
             self._face_of_key[key] = face
         return face
 
@@ -374,8 +384,7 @@ class FaceGrid:
         self, support: np.ndarray, columns: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`vertices` of the columns of a dense ``(n, m)`` block over ``support``."""
-        column, row = np.nonzero(columns.T)
-        return self.vertices(column, support[row], columns[row, column])
+        return self.vertices(*_entries(support, columns))
 
     @classmethod
     def build(
@@ -400,6 +409,7 @@ class FaceGrid:
         tolerance, max_sweeps :
             Stopping rule of the value iteration.
         """
+        started = time.perf_counter()
         if point_budget is None:
             point_budget = min(MAX_POINTS, POINTS_PER_STATE * sm.num_states)
         faces = support_closure(sm, np.flatnonzero(sm.b0 > 0))
@@ -408,6 +418,7 @@ class FaceGrid:
         per_face = _per_face_budget([f.size for f in faces], point_budget)
         grid = cls(faces, [resolution(f.size, per_face) for f in faces], sm.num_states)
         grid._solve(sm, planes, tolerance, max_sweeps)
+        grid.seconds = time.perf_counter() - started
         return grid
 
     def _solve(self, sm: SolverModel, planes: np.ndarray, tolerance: float, sweeps: int) -> None:
@@ -425,10 +436,10 @@ class FaceGrid:
                 succ = sm.successors(point_states, point_values)
                 rewards[index] = succ.rewards
                 initial[index] = (planes[:, point_states] @ point_values).max()
-                column, row = np.nonzero(succ.joint.T)
+                column, state, mass = _entries(succ.support, succ.joint)
                 columns.append(column + offset)
-                states.append(succ.support[row])
-                masses.append(succ.joint[row, column])
+                states.append(state)
+                masses.append(mass)
                 row_of_column.append(index * num_actions + succ.actions)
                 offset += succ.actions.size
             belief, point, weight = self.vertices(
@@ -473,6 +484,12 @@ class FaceGrid:
             covered = np.bincount(column, minlength=bound.size) > 0
             bound[covered] = total[covered]
         return bound
+
+
+def _entries(support: np.ndarray, columns: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``(column, state, mass)`` of the non-zeros of a dense block, sorted by column."""
+    column, row = np.nonzero(columns.T)
+    return column, support[row], columns[row, column]
 
 
 def _per_face_budget(sizes: list[int], total: int) -> int:

@@ -19,6 +19,10 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+#: Models with at least this many states use the compiled kernels: below it, loading numba
+#: (about a second) takes longer than the whole solve.
+COMPILED_FROM = 20
+
 
 def compile_kernel(function: Callable[..., Any], *warm_up: Any) -> Callable[..., Any] | None:
     """``function`` compiled by numba and loaded by one call on ``warm_up``; None without numba.

@@ -93,9 +93,8 @@ class PBVI(PointBasedRun):
         current = np.vstack(self.beliefs)
         added = []
         for belief in list(self.beliefs):
-            if len(self.beliefs) + len(added) >= self.max_beliefs:
-                break
-            if time.perf_counter() >= deadline:
+            full = len(self.beliefs) + len(added) >= self.max_beliefs
+            if full or time.perf_counter() >= deadline:
                 break
             candidates = []
             for action in range(sm.num_actions):

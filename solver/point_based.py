@@ -27,14 +27,11 @@ from compiler.model import Model
 from .alpha_set import AlphaSet
 from .bounds import blind_lower_bound, fast_informed_bound
 from .face_grid import FaceGrid
+from .jit import COMPILED_FROM
 from .kernels import SolverModel, Successors, sparse_belief
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
 from .successor_kernel import compiled_successors
-
-#: Models with at least this many states build children with the compiled kernel (as the
-#: search solvers do, :data:`solver.search.COMPILED_FROM`).
-COMPILED_FROM = 20
 
 
 def point_backup(

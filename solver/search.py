@@ -33,6 +33,7 @@ from .belief_tree import BeliefTree
 from .bounds import blind_lower_bound, fast_informed_bound
 from .face_grid import FaceGrid
 from .graph_sweep import sweep_upper
+from .jit import COMPILED_FROM
 from .kernels import SolverModel, Successors
 from .policy import AlphaVectorPolicy, BoundsHistory
 from .progress import ProgressCallback, ProgressEvent
@@ -45,8 +46,6 @@ from .upper_kernel import compiled_upper_backup
 IMPROVEMENT = 1e-12
 #: Path nodes with this much mass on one state get that corner backed up too.
 CORNER_MASS = 0.5
-#: Models with at least this many states use the compiled (numba) kernels.
-COMPILED_FROM = 20
 #: The upper bound is swept over the explored graph (:mod:`solver.graph_sweep`) once this
 #: many backups were done since the last sweep, per backed-up node: a sweep costs a few
 #: vectorised passes over every edge, so it is amortised over a tenth as many backups.
@@ -115,9 +114,7 @@ class BoundSearch:
         self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=compiled)
         self._upper_kernel = compiled_upper_backup() if compiled else None
         self.sm.use_compiled(compiled_successors() if compiled else None)
-        grid_started = time.perf_counter()
         self.grid = FaceGrid.build(self.sm, self.fib) if face_grid else None
-        self._grid_seconds = time.perf_counter() - grid_started
         self.tree = BeliefTree(self.sm)
         self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
         self.backups = 0
@@ -537,14 +534,7 @@ class BoundSearch:
             "alpha_entries_scanned_per_backup": self.gamma.entries_scanned / max(self.backups, 1),
             "pair_entries_scanned_per_backup": self.upper.entries_scanned / max(self.backups, 1),
             "time_shares": {k: v / total for k, v in sorted(self.timer.shares.items())},
-            "face_grid": None
-            if self.grid is None
-            else {
-                "faces": self.grid.num_faces,
-                "points": self.grid.num_points,
-                "sweeps": self.grid.sweeps,
-                "seconds": self._grid_seconds,  # part of the initial bounds
-            },
+            "face_grid": None if self.grid is None else self.grid.summary(),
         }
 
     def policy(self, *, interrupted: bool = False) -> AlphaVectorPolicy:
