@@ -9,7 +9,7 @@ CPU time (the CPU time is the fair figure on a busy machine) and the files' tota
 Part 2 (``--validators``) times pyRDDLGym's ``make`` on the RDDL of the 10^4-state scenario
 and of every classic benchmark under 5,000 states with at least :data:`RDDL_MIN_STATES`
 states, printing per model the encoding of each CPF (factored, dense or sparse joint table,
-see :mod:`compiler.export.rddl_sparse`), the ground entries pyRDDLGym builds (and what the
+see :mod:`compiler.formats.rddl.sparse`), the ground entries pyRDDLGym builds (and what the
 dense joint encoding would need), the entries it parses, the files' size and the ``make``
 wall and CPU seconds, then steps every action once; then stormpy's DRN loading on the
 largest DRN products, and unified-planning's reader on the PDDL problems the test suite
@@ -17,7 +17,7 @@ leaves to it (over :data:`UP_LINE_LIMIT` lines).
 
 Part 3 (``--calibrate``) fits the RDDL cost model: it forces the dense and the sparse joint
 encoding on a few benchmarks, times ``make`` and fits CPU seconds = a ground + b written + c
-by least squares; ``b / a`` is :data:`compiler.export.rddl_sparse.PARSE_WEIGHT`.
+by least squares; ``b / a`` is :data:`compiler.formats.rddl.sparse.PARSE_WEIGHT`.
 
 Run::
 
@@ -45,7 +45,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from compile_scaling import factored_scenario  # noqa: E402
 
 from compiler import io  # noqa: E402
-from compiler.model import Model  # noqa: E402
+from compiler.ir.model import Model  # noqa: E402
 
 BENCHMARKS = PROJECT.parent / "shared" / "benchmarks" / "pomdp"
 #: the RDDL table covers the classic benchmarks (under 5,000 states) from this size up
@@ -66,7 +66,7 @@ UP_LINE_LIMIT = 5000
 
 
 def scenario_model(folder: Path, exponent: int) -> tuple[Model, float]:
-    from compiler.scenario import compile_file
+    from compiler.scenario.document import compile_file
 
     path = folder / f"local{exponent}.yaml"
     path.write_text(yaml.safe_dump(factored_scenario(exponent), sort_keys=False))
@@ -107,7 +107,7 @@ def make_rddl(model: Model, folder: Path, encoding: str = "auto"):
     CPU s of ``make``)."""
     import pyRDDLGym
 
-    from compiler.export import rddl
+    from compiler.formats.rddl import writer as rddl
 
     domain = folder / f"{model.name}_domain.rddl"
     export = rddl.write(model, domain, encoding=encoding)
@@ -184,7 +184,7 @@ def time_drn(path: Path, folder: Path) -> str:
     import stormpy.pomdp
     from stormpy.io import DirectEncodingParserOptions
 
-    from compiler.export import drn
+    from compiler.formats import drn
 
     model = io.load_model(path)
     target = folder / f"{path.stem}.drn"
@@ -230,7 +230,7 @@ def time_unified_planning(folder: Path) -> list[str]:
     import unified_planning.io as up_io
 
     from compiler.errors import PomdpcError
-    from compiler.export import pddl
+    from compiler.formats import pddl
 
     rows = []
     for path in rddl_benchmarks(min_states=0):

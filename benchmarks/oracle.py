@@ -2,7 +2,7 @@
 
 Part 1 runs ``solver.exact.exact_value_iteration`` on the tiny shared models and prints its
 bounds at b0 next to SARSOP's from ``../shared/benchmarks/REFERENCE.md`` (both pairs bound
-the same optimal value, so they must overlap). Part 2 times ``solver.simulate.simulate`` with
+the same optimal value, so they must overlap). Part 2 times ``solver.simulation.simulate`` with
 a policy from ``solver.solve`` and prints episode-steps per second, the estimate and its CI.
 
 Usage::
@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from compiler.model import Model
+    from compiler.ir.model import Model
 
 PROJECT = Path(__file__).resolve().parents[1]
 MODELS = PROJECT.parent / "shared" / "benchmarks" / "pomdp"
@@ -77,7 +77,7 @@ def exact_table(models: list[str], epsilon: float) -> None:
 
 
 def simulation_row(name: str, episodes: int, horizon: int, solve_seconds: float) -> None:
-    from solver.simulate import initial_value, simulate
+    from solver.simulation import initial_value, simulate
     from solver.solve import solve
 
     model = load(name)

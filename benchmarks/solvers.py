@@ -5,7 +5,7 @@ memory is that run's) with a time limit and prints one table row: |S|, |A|, |O|,
 seconds, lower and upper bound at b0, alpha vectors, peak memory, SARSOP's reference lower
 bound from ``../shared/benchmarks/REFERENCE.md`` and the first time our lower bound came
 within 1% of it, the seconds of the initial bounds (before the solver's clock; the face grid
-of ``solver.face_grid`` is built there), the final gap in percent of ``|lower|`` and the
+of ``solver.bounds.face_grid`` is built there), the final gap in percent of ``|lower|`` and the
 first time the gap fell below 1%.
 
 Usage::

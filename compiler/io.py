@@ -18,27 +18,27 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from .errors import Location, ModelFileError, did_you_mean
-from .model import Model
+from compiler.errors import Location, ModelFileError, did_you_mean
+from compiler.ir.model import Model
 
 #: extension -> "module:function" returning a Model
 READERS: dict[str, str] = {
-    ".npz": "compiler.model:Model.load",
-    ".pomdp": "compiler.export.cassandra:read",
-    ".pomdpx": "compiler.export.pomdpx:read",
-    ".yaml": "compiler.scenario:compile_file",
-    ".yml": "compiler.scenario:compile_file",
+    ".npz": "compiler.ir.model:Model.load",
+    ".pomdp": "compiler.formats.cassandra.file:read",
+    ".pomdpx": "compiler.formats.pomdpx.file:read",
+    ".yaml": "compiler.scenario.document:compile_file",
+    ".yml": "compiler.scenario.document:compile_file",
 }
 
 #: format name -> ("module:function" taking (model, path), file suffix)
 WRITERS: dict[str, tuple[str, str]] = {
-    "npz": ("compiler.model:Model.save", ".npz"),
-    "pomdp": ("compiler.export.cassandra:write", ".pomdp"),
-    "pomdpx": ("compiler.export.pomdpx:write", ".pomdpx"),
-    "rddl": ("compiler.export.rddl:write", "_domain.rddl"),
-    "pddl": ("compiler.export.pddl:write", "_domain.pddl"),
-    "drn": ("compiler.export.drn:write", ".drn"),
-    "prism": ("compiler.export.prism:write", ".prism"),
+    "npz": ("compiler.ir.model:Model.save", ".npz"),
+    "pomdp": ("compiler.formats.cassandra.file:write", ".pomdp"),
+    "pomdpx": ("compiler.formats.pomdpx.file:write", ".pomdpx"),
+    "rddl": ("compiler.formats.rddl.writer:write", "_domain.rddl"),
+    "pddl": ("compiler.formats.pddl:write", "_domain.pddl"),
+    "drn": ("compiler.formats.drn:write", ".drn"),
+    "prism": ("compiler.formats.prism:write", ".prism"),
 }
 
 

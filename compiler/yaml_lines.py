@@ -35,7 +35,7 @@ from typing import Any
 
 import yaml
 
-from .errors import Location, ScenarioError, did_you_mean
+from compiler.errors import Location, ScenarioError, did_you_mean
 
 #: The pure-Python safe loader, not libyaml's: its error messages are the same everywhere.
 _SafeLoader = yaml.SafeLoader

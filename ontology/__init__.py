@@ -18,7 +18,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from .kb import KnowledgeBase, ResolvedInstance, ResolvedParameter
+from ontology.kb import KnowledgeBase, ResolvedInstance, ResolvedParameter
 
 ONTOLOGY_DIR = Path(__file__).resolve().parent
 #: The class taxonomy (source of the generated OWL file).
@@ -49,7 +49,7 @@ def load_knowledge_base(path: str | os.PathLike[str] | None = None) -> Knowledge
     >>> "LabRegC" in load_knowledge_base().instances
     True
     """
-    from .owl import read_owl
+    from ontology.owl import read_owl
 
     file = Path(path) if path is not None else OWL_FILE
     key = (str(file.resolve()), file.stat().st_mtime if file.exists() else 0.0)
@@ -60,7 +60,7 @@ def load_knowledge_base(path: str | os.PathLike[str] | None = None) -> Knowledge
 
 def load_source() -> KnowledgeBase:
     """The knowledge base read from its YAML source (what ``ontology.build`` writes to OWL)."""
-    from .source import read_classes, read_instances
+    from ontology.source import read_classes, read_instances
 
     instances = [i for f in sorted(BLOCKS_DIR.glob("*.yaml")) for i in read_instances(f)]
     return KnowledgeBase(read_classes(CLASSES_FILE), instances)

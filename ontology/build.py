@@ -17,8 +17,8 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import OWL_FILE, load_knowledge_base, load_source
-from .kb import KnowledgeBase
+from ontology import OWL_FILE, load_knowledge_base, load_source
+from ontology.kb import KnowledgeBase
 
 
 def describe(kb: KnowledgeBase) -> dict[str, object]:
@@ -57,7 +57,7 @@ def differences(expected: KnowledgeBase, actual: KnowledgeBase) -> list[str]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Write (or with ``--check`` verify) the OWL file; return the exit code."""
-    from .owl import write_owl
+    from ontology.owl import write_owl
 
     parser = argparse.ArgumentParser(prog="python -m ontology.build", description=__doc__)
     parser.add_argument("--check", action="store_true", help="only verify the committed file")

@@ -1,7 +1,7 @@
 # The class taxonomy of pomdpc building blocks (source of ontology/pomdpc.owl).
 #
 # Each class declares the parameters its instances carry (type, default, doc) and the rule
-# it applies: a list of op templates, expanded by compiler.upper for every scenario rule that
+# it applies: a list of op templates, expanded by compiler.upper.expand for every scenario rule that
 # names an instance of the class. Subclasses inherit declarations and templates (root first).
 # Template language (docs/ontology.md): "$param" is a parameter of the block instance,
 # "$peer.x" / "$location.x" / "$target.x" / "$object.x" a parameter of a rule argument,

@@ -37,8 +37,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from compiler.errors import OntologyError, did_you_mean
-
-from .source import ClassSpec, InstanceSpec, ParameterSpec, check_value, unique_names
+from ontology.source import ClassSpec, InstanceSpec, ParameterSpec, check_value, unique_names
 
 
 @dataclass(frozen=True)

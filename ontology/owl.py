@@ -39,9 +39,8 @@ from typing import Any
 
 from compiler.atomic import atomic_path
 from compiler.errors import Location, OntologyError
-
-from .kb import KnowledgeBase
-from .source import JSON_TYPES, ClassSpec, InstanceSpec, ParameterSpec
+from ontology.kb import KnowledgeBase
+from ontology.source import JSON_TYPES, ClassSpec, InstanceSpec, ParameterSpec
 
 #: The ontology IRI (stable http IRI; the file may live anywhere).
 ONTOLOGY_IRI = "http://pomdpc.org/ontology/blocks.owl#"

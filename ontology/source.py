@@ -13,7 +13,7 @@ A class entry::
       comment: The robot greets a person who faces it.
       parameters:
         successProbability: {type: probability, doc: share of people who join the dialog}
-      ops:                    # op templates, see compiler.upper
+      ops:                    # op templates, see compiler.upper.expand
         - {function: set, table: T, actions: $action, ...}
 
 An instance entry::

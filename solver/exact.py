@@ -14,14 +14,14 @@ Cassandra, Littman & Zhang, "Incremental Pruning: A Simple, Fast, Exact Method f
 Observable Markov Decision Processes", UAI 1997, section 4). Each ``prune`` removes pointwise
 dominated vectors first and then keeps a vector only if some belief makes it beat the kept ones
 by more than a tolerance: Lark's filter with one HiGHS linear programme per candidate, or, for a
-few states, the same test at every vertex of the envelope at once (:mod:`solver.envelope`).
+few states, the same test at every vertex of the envelope at once (:mod:`solver.bounds.envelope`).
 
 The number of vectors can grow exponentially with the horizon, so this is for tiny models
 (a handful of states): it is what the point-based solvers are checked against.
 
 Examples
 --------
->>> from solver.testing_models import tiger
+>>> from compiler.ir.testing_models import tiger
 >>> model = tiger()
 >>> policy = exact_value_iteration(model, horizon=2)
 >>> round(policy.value(model.b0), 4), model.actions.name(policy.action(model.b0))
@@ -36,10 +36,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from compiler.errors import PomdpcError
-from compiler.model import Model
-
-from .envelope import prune, sup_distance
-from .policy import AlphaVectorPolicy, BoundsHistory
+from compiler.ir.model import Model
+from solver.bounds.envelope import prune, sup_distance
+from solver.policy.alpha import AlphaVectorPolicy, BoundsHistory
 
 #: Largest number of numbers (vectors x states) one cross sum may hold before we give up.
 MAX_CROSS_SUM_ENTRIES = 20_000_000
@@ -98,7 +97,7 @@ def backup(
     Examples
     --------
     >>> import numpy as np
-    >>> from solver.testing_models import tiger
+    >>> from compiler.ir.testing_models import tiger
     >>> new, actions = backup(tiger(), np.zeros((1, 2)))  # horizon 1: the immediate rewards
     >>> new.tolist(), actions.tolist()
     ([[-1.0, -1.0], [-100.0, 10.0], [10.0, -100.0]], [0, 1, 2])
@@ -166,7 +165,7 @@ def exact_value_iteration(
 
     Examples
     --------
-    >>> from solver.testing_models import tiger
+    >>> from compiler.ir.testing_models import tiger
     >>> model = tiger(discount=0.75)
     >>> policy = exact_value_iteration(model, epsilon=1e-4)
     >>> round(policy.value(model.b0), 3), policy.info["converged"]

@@ -6,7 +6,7 @@ matplotlib is imported only when a plot is drawn, and only its object-oriented `
 Examples
 --------
 >>> import tempfile, pathlib
->>> from solver.policy import BoundsHistory
+>>> from solver.policy.alpha import BoundsHistory
 >>> history = BoundsHistory()
 >>> for t, lo, up in [(0.0, -20.0, 60.0), (0.5, 15.0, 25.0), (1.0, 19.3, 19.4)]:
 ...     history.record(t, lo, up)
@@ -23,8 +23,7 @@ import os
 import numpy as np
 
 from compiler.atomic import atomic_path
-
-from .policy import BoundsHistory
+from solver.policy.alpha import BoundsHistory
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

@@ -2,7 +2,7 @@
 
 Examples
 --------
->>> from solver.testing_models import tiger
+>>> from compiler.ir.testing_models import tiger
 >>> policy = solve(tiger(), "sarsop", timeout=10.0)
 >>> round(policy.lower, 2), policy.upper - policy.lower <= 1e-3, policy.method
 (19.37, True, 'sarsop')
@@ -13,14 +13,13 @@ from __future__ import annotations
 from typing import Any
 
 from compiler.errors import PomdpcError, did_you_mean
-from compiler.model import Model
-
-from .hsvi import HSVI
-from .pbvi import PBVI
-from .perseus import Perseus
-from .policy import AlphaVectorPolicy
-from .progress import ProgressCallback
-from .sarsop import SARSOP
+from compiler.ir.model import Model
+from solver.point_based.pbvi import PBVI
+from solver.point_based.perseus import Perseus
+from solver.policy.alpha import AlphaVectorPolicy
+from solver.progress import ProgressCallback
+from solver.search.hsvi import HSVI
+from solver.search.sarsop import SARSOP
 
 #: Method name -> solver class (each has ``run(timeout=..., target_gap=...)``).
 METHODS: dict[str, type] = {"sarsop": SARSOP, "hsvi": HSVI, "pbvi": PBVI, "perseus": Perseus}
@@ -53,7 +52,7 @@ def solve(
     target_gap : float
         Stop once ``upper - lower`` at the initial belief is at most this (absolute, as
         SARSOP's ``--precision``). PBVI and Perseus report a fixed upper bound (the
-        fast-informed one, or the grid bound of :mod:`solver.face_grid` where beliefs stay
+        fast-informed one, or the grid bound of :mod:`solver.bounds.face_grid` where beliefs stay
         on few small faces), so for them this rarely ends the run.
     seed : int
         Seed of the solver's random choices.

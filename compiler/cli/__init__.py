@@ -15,7 +15,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from ..errors import PomdpcError, PomdpcWarning
+from compiler.errors import PomdpcError, PomdpcWarning
 
 #: Modules contributing subcommands, in help order.
 COMMAND_MODULES = (

@@ -16,9 +16,9 @@ import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-from ..errors import Location, ModelFileError, PomdpcWarning, ScenarioError
-from ..io import load_model, save_model, writer_for
-from ..model import Model
+from compiler.errors import Location, ModelFileError, PomdpcWarning, ScenarioError
+from compiler.io import load_model, save_model, writer_for
+from compiler.ir.model import Model
 
 DEFAULT_FORMATS = "npz,pomdp"
 DEFAULT_OUTDIR = "build"
@@ -131,7 +131,7 @@ def _require_scenario(path: str, hint: str) -> None:
 
 def _compile_scenario(path: str) -> Model:
     _require_scenario(path, "to change the format of an existing model use 'pomdpc convert'")
-    from ..scenario import compile_file
+    from compiler.scenario.document import compile_file
 
     return compile_file(path)
 
@@ -197,7 +197,7 @@ def run_info(args: argparse.Namespace) -> int:
 
 def run_validate(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc validate``."""
-    from .. import validate
+    from compiler.ir import validate
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", PomdpcWarning)
@@ -236,7 +236,7 @@ def run_convert(args: argparse.Namespace) -> int:
 
 def run_explain(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc explain``."""
-    from ..scenario_explain import explain_entry
+    from compiler.explain import explain_entry
 
     _require_scenario(args.scenario, "explain traces the ops of a scenario")
     print(explain_entry(args.scenario, args.table, args.names))

@@ -27,7 +27,7 @@ import argparse
 import json
 from typing import Any
 
-from ..errors import Location, OntologyError, did_you_mean
+from compiler.errors import Location, OntologyError, did_you_mean
 
 
 def register(subparsers: Any) -> None:

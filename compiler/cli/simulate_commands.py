@@ -17,7 +17,7 @@ import json
 import math
 from pathlib import Path
 
-from ..errors import PomdpcError
+from compiler.errors import PomdpcError
 
 
 class SimulationError(PomdpcError, ValueError):
@@ -66,10 +66,9 @@ def _finite(value: float) -> float | None:
 
 def run_simulate(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc simulate``."""
-    from solver.policy_io import load_policy
-    from solver.simulate import initial_value, simulate
-
-    from ..io import load_model
+    from compiler.io import load_model
+    from solver.policy.files import load_policy
+    from solver.simulation import initial_value, simulate
 
     model = load_model(Path(args.model))
     policy = load_policy(Path(args.policy), model)

@@ -18,7 +18,7 @@ import math
 import sys
 from pathlib import Path
 
-from ..errors import Location, ModelFileError, PomdpcError
+from compiler.errors import Location, ModelFileError, PomdpcError
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -85,7 +85,7 @@ def run_solve(args: argparse.Namespace) -> int:
     if display is not None:
         display.final()
     if args.output:
-        from solver.policy_io import save_policy
+        from solver.policy.files import save_policy
 
         save_policy(policy, Path(args.output), model=model)
     if args.plot:

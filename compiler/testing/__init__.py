@@ -15,8 +15,8 @@ Entries are named as in ``pomdpc explain``:
 
 Examples
 --------
->>> from compiler.lower import Op, compile_ops
->>> from compiler.space import FactoredSpace
+>>> from compiler.lower.build import Op, compile_ops
+>>> from compiler.ir.space import FactoredSpace
 >>> S = FactoredSpace.flat(["left", "right"]); A = FactoredSpace.flat(["listen"], "action")
 >>> m = compile_ops(S, A, S, [Op("set", "O", params={"values": [[.85, .15], [.15, .85]]})],
 ...                 b0="*", discount=0.95)
@@ -34,9 +34,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from ..model import Model
-from ..space import FactoredSpace, PatternError
-from ..validate import DEFAULT_ATOL, check_model, errors, format_diagnostics
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, PatternError
+from compiler.ir.validate import DEFAULT_ATOL, check_model, errors, format_diagnostics
 
 __all__ = ["assert_entry", "assert_stochastic", "assert_valid", "entry_value"]
 
@@ -49,13 +49,13 @@ ENTRY_FORMS = {
 
 
 def assert_valid(model: Model, atol: float = DEFAULT_ATOL) -> None:
-    """Fail unless :func:`compiler.validate.check_model` finds no error.
+    """Fail unless :func:`compiler.ir.validate.check_model` finds no error.
 
     Parameters
     ----------
     model : Model
     atol : float
-        Row-sum tolerance (see :mod:`compiler.validate`).
+        Row-sum tolerance (see :mod:`compiler.ir.validate`).
 
     Raises
     ------
@@ -65,7 +65,7 @@ def assert_valid(model: Model, atol: float = DEFAULT_ATOL) -> None:
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.space import FactoredSpace
+    >>> from compiler.ir.space import FactoredSpace
     >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
     >>> assert_valid(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[0.0]], [1.0], 0.9))
     """
@@ -90,7 +90,7 @@ def assert_stochastic(model: Model, atol: float = DEFAULT_ATOL) -> None:
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.space import FactoredSpace
+    >>> from compiler.ir.space import FactoredSpace
     >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
     >>> assert_stochastic(Model(S, A, S, [[[0.5]]], [[[1.0]]], [[0.0]], [1.0], 0.9))
     Traceback (most recent call last):
@@ -125,7 +125,7 @@ def entry_value(model: Model, table: str, *names: str | int) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.space import FactoredSpace
+    >>> from compiler.ir.space import FactoredSpace
     >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
     >>> entry_value(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[4.0]], [1.0], 0.9), "R", "s", "a")
     4.0
@@ -165,7 +165,7 @@ def assert_entry(
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.space import FactoredSpace
+    >>> from compiler.ir.space import FactoredSpace
     >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
     >>> assert_entry(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[4.0]], [1.0], 0.9), "R", "s", "a", 4)
     """
@@ -197,7 +197,7 @@ def describe_entry(model: Model, table: str, names: tuple) -> str:  # noqa: ANN0
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.space import FactoredSpace
+    >>> from compiler.ir.space import FactoredSpace
     >>> S = FactoredSpace.flat(["s"]); A = FactoredSpace.flat(["a"], "action")
     >>> describe_entry(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[4.0]], [1.0], 0.9), "T",
     ...                ("a", "s", "s"))
@@ -245,7 +245,7 @@ def _index(space: FactoredSpace, name: str | int, what: str) -> int:
 
 
 def _history(model: Model, table: str, names: tuple) -> str:  # noqa: ANN001
-    from ..lower import format_trace, trace_entry
+    from compiler.lower.build import format_trace, trace_entry
 
     traced = _with_provenance(model)
     if not traced.provenance:
@@ -264,7 +264,7 @@ def _with_provenance(model: Model) -> Model:
         return model
     scenario = model.metadata.get("scenario")
     if scenario and Path(scenario).is_file():
-        from ..scenario import compile_file
+        from compiler.scenario.document import compile_file
 
         return compile_file(scenario)
     return model

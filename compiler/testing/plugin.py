@@ -7,7 +7,7 @@ Installed with pomdpc (entry point ``pytest11: pomdpc``), so any project's tests
         assert_entry(tiger, "O", "listen", "tiger-left", "obs-left", 0.85)
 
 ``pomdpc_compile(path)`` compiles a scenario ``.yaml`` (or loads a ``.pomdp`` / ``.npz``
-model) the first time a path is asked for and returns the same :class:`~compiler.model.Model`
+model) the first time a path is asked for and returns the same :class:`~compiler.ir.model.Model`
 for the rest of the session: treat it as read-only. A relative path is looked up from the
 current directory, then from pytest's root directory. A scenario error fails the test that
 asked for the model with the ``FILE:LINE:COL: error: ...`` message, not a traceback.
@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 import pytest
 
 if TYPE_CHECKING:  # pragma: no cover
-    from compiler.model import Model
+    from compiler.ir.model import Model
 
 Compile = Callable[[str | os.PathLike[str]], "Model"]
 

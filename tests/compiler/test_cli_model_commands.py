@@ -9,8 +9,8 @@ from conftest import PROJECT
 
 from compiler.cli import main
 from compiler.io import load_model
-from compiler.model import Model
-from compiler.space import FactoredSpace
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace
 
 TIGER = PROJECT / "scenarios" / "tiger.yaml"
 DELIVERY = PROJECT / "scenarios" / "delivery.yaml"
@@ -57,7 +57,7 @@ def test_compile_then_info_json(compiled, capsys):
 
 def test_compiled_files_hold_the_scenario(compiled):
     outdir, _ = compiled
-    from compiler.scenario import compile_file
+    from compiler.scenario.document import compile_file
 
     reference = compile_file(TIGER)
     assert load_model(outdir / "tiger.npz").allclose(reference)
@@ -150,9 +150,9 @@ def test_explain_upper_tier_origin_is_shown(monkeypatch, tmp_path, capsys):
     import sys
     import types
 
-    from compiler.lower import Op
+    from compiler.lower.build import Op
 
-    upper = types.ModuleType("compiler.upper")
+    upper = types.ModuleType("compiler.upper.expand")
     upper.expand_rules = lambda rules, spaces, path: [
         Op(
             "set",
@@ -164,7 +164,7 @@ def test_explain_upper_tier_origin_is_shown(monkeypatch, tmp_path, capsys):
             origin={"rule": 0, "instance": "Greet0", "parameters": {"value": "Introduction"}},
         )
     ]
-    monkeypatch.setitem(sys.modules, "compiler.upper", upper)
+    monkeypatch.setitem(sys.modules, "compiler.upper.expand", upper)
     scenario = tmp_path / "r.yaml"
     scenario.write_text(
         "name: r\ndiscount: 0.9\nvariables: {v: [a]}\nactions: [go]\n"

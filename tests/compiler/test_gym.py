@@ -1,4 +1,4 @@
-"""compiler.gym: any Model as a Gymnasium env, registered as pomdpc/Model-v0, sampling T, O
+"""runtime.gym: any Model as a Gymnasium env, registered as pomdpc/Model-v0, sampling T, O
 and R as the model says (chi-square), passing gymnasium's own checker."""
 
 from __future__ import annotations
@@ -21,14 +21,14 @@ gymnasium = pytest.importorskip("gymnasium")
 from gymnasium.envs.registration import namespace  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
-from compiler.gym import ENV_ID, PomdpEnv, register_envs  # noqa: E402
-from compiler.model import Model  # noqa: E402
-from compiler.space import FactoredSpace  # noqa: E402
+from compiler.ir.model import Model  # noqa: E402
+from compiler.ir.space import FactoredSpace  # noqa: E402
 from pomdpc_gym_hook import DISABLE_VARIABLE  # noqa: E402
+from runtime.gym import ENV_ID, PomdpEnv, register_envs  # noqa: E402
 from tests.compiler.export.export_cases import scenario_files, tiger, valve2  # noqa: E402
 from tests.conftest import BENCHMARK_MODELS, PROJECT, needs_shared  # noqa: E402
 
-MODULE_ID = f"compiler.gym:{ENV_ID}"
+MODULE_ID = f"runtime.gym:{ENV_ID}"
 HOOK_PTH = "pomdpc_gym_hook.pth"
 
 
@@ -162,15 +162,15 @@ def test_start_up_imports_only_the_hook(tmp_path):
     assert result.stdout.splitlines() == [
         "['pomdpc_gym_hook']",
         "1",  # one pending finder, although site runs a venv's .pth lines twice
-        "compiler.gym:PomdpEnv False",
+        "runtime.gym:PomdpEnv False",
     ]
 
 
 def test_entry_point_registers_the_plain_id(tiger_npz):
     """The gymnasium.envs entry point (loaded by Gymnasium 0.26-0.29 on import) registers
     pomdpc/Model-v0 under its namespace; here it is loaded the way those versions do. It
-    names the start-up hook, not compiler.gym: those versions call it while gymnasium is
-    still half imported, when compiler.gym (a gymnasium.Env subclass) cannot load."""
+    names the start-up hook, not runtime.gym: those versions call it while gymnasium is
+    still half imported, when runtime.gym (a gymnasium.Env subclass) cannot load."""
     (entry,) = [e for e in metadata.entry_points(group="gymnasium.envs") if e.name == "pomdpc"]
     assert entry.value == "pomdpc_gym_hook:register"
     with namespace(entry.name):

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from compiler.errors import Location, ScenarioError
-from compiler.lower import Op, apply_ops, compile_ops, initial_belief
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.lower.build import Op, apply_ops, compile_ops, initial_belief
 
 REGIONS = ("Region1", "Region2", "Region3")
 HUMAN = ("Absent", "Facing", "Greeted")

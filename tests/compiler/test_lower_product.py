@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler.lower import Op, apply_ops
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.lower.build import Op, apply_ops
 
 
 def random_space(sizes, prefix="v"):
@@ -142,7 +142,7 @@ def test_compile_memory_grows_with_the_non_zeros_not_with_the_states_squared(n_v
     """Peak allocation per stored non-zero stays bounded from 10^4 to 10^5 states."""
     import tracemalloc
 
-    from compiler.lower import compile_ops
+    from compiler.lower.build import compile_ops
 
     space = random_space([10] * n_variables)
     actions = FactoredSpace.flat(["a0", "a1", "a2", "a3"], "action")

@@ -6,8 +6,8 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler.lower import Op, apply_ops, trace_entry
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.lower.build import Op, apply_ops, trace_entry
 
 ACTIONS = FactoredSpace.flat(["a0", "a1"], "action")
 PROBABILITY = st.floats(0.05, 1.0)

@@ -1,10 +1,10 @@
-"""The superimposition rule of compiler.lower (module docstring, docs/lower-tier.md)."""
+"""The superimposition rule of compiler.lower.build (module docstring, docs/lower-tier.md)."""
 
 import numpy as np
 import pytest
 
-from compiler.lower import Op, apply_ops
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.lower.build import Op, apply_ops
 
 S = FactoredSpace([Variable("nav", ("Hall", "Kitchen")), Variable("human", ("Far", "Near"))])
 

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from compiler.model import Model, belief_update, expected_reward
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.model import Model, belief_update, expected_reward
+from compiler.ir.space import FactoredSpace, Variable
 
 
 def valve(**overrides):

@@ -12,11 +12,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from compiler.errors import ScenarioError
-from compiler.lower import Op
-from compiler.scenario import compile_file, compile_text, load_scenario, scenario_from_node
-from compiler.scenario_ops import parse_pattern
-from compiler.space import FactoredSpace, Variable
-from compiler.validate import check_model, errors
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.ir.validate import check_model, errors
+from compiler.lower.build import Op
+from compiler.scenario.document import compile_file, compile_text, load_scenario, scenario_from_node
+from compiler.scenario.ops import parse_pattern
 from compiler.yaml_lines import parse_yaml
 
 TIGER = PROJECT / "scenarios" / "tiger.yaml"
@@ -182,7 +182,7 @@ RULES = ONE_VARIABLE + O_EVERYWHERE + "rules:\n  - [Greet0, a]\n"
 
 
 def test_rules_without_the_upper_tier_are_a_located_error(monkeypatch):
-    monkeypatch.setitem(sys.modules, "compiler.upper", None)
+    monkeypatch.setitem(sys.modules, "compiler.upper.expand", None)
     message = located_error(RULES)
     assert message.startswith("s.yaml:7:3: error: this scenario has 'rules:' but the upper tier")
 
@@ -205,10 +205,10 @@ def test_rules_are_expanded_by_the_upper_tier_before_the_ops(monkeypatch):
             )
         ]
 
-    upper = types.ModuleType("compiler.upper")
+    upper = types.ModuleType("compiler.upper.expand")
     upper.expand_rules = expand_rules
     upper.rule_actions = lambda rules, path: ["greet"]
-    monkeypatch.setitem(sys.modules, "compiler.upper", upper)
+    monkeypatch.setitem(sys.modules, "compiler.upper.expand", upper)
     m = compile_text(RULES, "s.yaml")
     assert calls == [([["Greet0", "a"]], ["go", "greet"], "s.yaml")]
     assert m.R[0, m.actions.index("greet")] == 7.0

@@ -5,8 +5,8 @@ import importlib.util
 import yaml
 from conftest import PROJECT
 
-from compiler.scenario import compile_text
-from compiler.validate import check_model, errors
+from compiler.ir.validate import check_model, errors
+from compiler.scenario.document import compile_text
 
 
 def load_benchmark():

@@ -6,8 +6,14 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from building_blocks import DATA_DIR
-from compiler.model import Model, belief_update
-from compiler.similarity import (
+from compiler.ir.model import Model, belief_update
+from compiler.ir.soft_evidence import (
+    observation_likelihood,
+    percept_likelihood,
+    soft_belief_update,
+)
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.upper.similarity import (
     MetricError,
     accuracy_metric,
     activity_metric,
@@ -18,12 +24,6 @@ from compiler.similarity import (
     phonetic_distance,
     speech_metric,
 )
-from compiler.soft_evidence import (
-    observation_likelihood,
-    percept_likelihood,
-    soft_belief_update,
-)
-from compiler.space import FactoredSpace, Variable
 
 
 def test_papers_example_similar_utterances_confuse_more():

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from compiler.space import FactoredSpace, PatternError, Variable
+from compiler.ir.space import FactoredSpace, PatternError, Variable
 
 
 def small_space(sizes):

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from compiler.errors import Location
-from compiler.lower import Op, compile_ops
-from compiler.model import Model
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.lower.build import Op, compile_ops
 from compiler.testing import assert_entry, assert_stochastic, assert_valid, entry_value
 
 PROJECT = Path(__file__).resolve().parents[2]

@@ -3,11 +3,11 @@
 import numpy as np
 import pytest
 
-from compiler import upper
-from compiler.lower import compile_ops, trace_entry
-from compiler.scenario import compile_text
-from compiler.scenario_ops import ScenarioSpaces
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.lower.build import compile_ops, trace_entry
+from compiler.scenario.document import compile_text
+from compiler.scenario.ops import ScenarioSpaces
+from compiler.upper import expand as upper
 from compiler.yaml_lines import parse_yaml
 from ontology import load_knowledge_base
 

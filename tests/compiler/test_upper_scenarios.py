@@ -7,9 +7,9 @@ import pytest
 
 from compiler.cli import main
 from compiler.errors import ScenarioError
-from compiler.lower import trace_entry
-from compiler.scenario import compile_file, compile_text
-from compiler.validate import check_model
+from compiler.ir.validate import check_model
+from compiler.lower.build import trace_entry
+from compiler.scenario.document import compile_file, compile_text
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 WAITER = SCENARIOS / "waiter.yaml"
@@ -84,7 +84,7 @@ def test_hospital_is_a_second_scenario_from_the_same_knowledge_base():
 
 
 def _ops(model):
-    from compiler.lower import Op
+    from compiler.lower.build import Op
 
     return [Op.from_json(record) for record in model.provenance]
 

@@ -1,20 +1,20 @@
-"""compiler.validate: every check fires on a model broken in exactly that way."""
+"""compiler.ir.validate: every check fires on a model broken in exactly that way."""
 
 import numpy as np
 import pytest
 import scipy.sparse as sp
 
 from compiler.errors import Location, ValidationError
-from compiler.lower import Op, compile_ops
-from compiler.model import Model
-from compiler.space import FactoredSpace, Variable
-from compiler.validate import (
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.ir.validate import (
     CASSANDRA_ATOL,
     check_model,
     format_diagnostics,
     reachable_states,
     validate_model,
 )
+from compiler.lower.build import Op, compile_ops
 
 S = FactoredSpace.flat(["home", "away", "lost"])
 A = FactoredSpace.flat(["stay", "go"], "action")

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from solver.belief_tree import BeliefTree, self_loops
-from solver.kernels import SolverModel
-from solver.testing_models import doorbell, tiger
+from compiler.ir.testing_models import doorbell, tiger
+from solver.kernels.solver_model import SolverModel
+from solver.search.belief_tree import BeliefTree, self_loops
 
 
 def test_waiting_and_hearing_nothing_loops_back_to_nobody_there() -> None:

@@ -7,11 +7,11 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from solver.bounds import blind_lower_bound, fast_informed_bound, mdp_upper_bound
-from solver.hsvi import HSVI
-from solver.kernels import SolverModel
-from solver.sawtooth import SawtoothBound
-from solver.testing_models import TIGER_VALUE, random_model, tiger
+from compiler.ir.testing_models import TIGER_VALUE, random_model, tiger
+from solver.bounds.initial import blind_lower_bound, fast_informed_bound, mdp_upper_bound
+from solver.bounds.sawtooth import SawtoothBound
+from solver.kernels.solver_model import SolverModel
+from solver.search.hsvi import HSVI
 
 
 def test_tiger_initial_bounds_bracket_the_optimum() -> None:

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from solver.envelope import envelope_vertices, prune, sup_distance, witness_lp
+from solver.bounds.envelope import envelope_vertices, prune, sup_distance, witness_lp
 
 
 def vector_sets(max_states=4):
@@ -80,7 +80,7 @@ def test_sup_distance_methods_agree_and_bound_sampled_gaps(first, second):
 def test_falls_back_to_the_lp_filter_when_qhull_fails(monkeypatch):
     from scipy.spatial import QhullError
 
-    import solver.envelope as envelope
+    import solver.bounds.envelope as envelope
 
     def refuse(vectors):
         raise QhullError("QH6154 initial simplex is flat")

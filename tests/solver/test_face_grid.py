@@ -11,15 +11,15 @@ from hypothesis import strategies as st
 
 from compiler.errors import PomdpcWarning
 from compiler.io import load_model
-from solver.bounds import fast_informed_bound
+from compiler.ir.testing_models import TIGER_VALUE, doorbell, random_model, tiger
+from solver.bounds.face_grid import FaceGrid, compositions, freudenthal, support_closure
+from solver.bounds.initial import fast_informed_bound
 from solver.exact import ExactSolverLimit, exact_value_iteration
-from solver.face_grid import FaceGrid, compositions, freudenthal, support_closure
-from solver.hsvi import HSVI
-from solver.kernels import SolverModel
-from solver.pbvi import PBVI
-from solver.perseus import Perseus
-from solver.sarsop import SARSOP
-from solver.testing_models import TIGER_VALUE, doorbell, random_model, tiger
+from solver.kernels.solver_model import SolverModel
+from solver.point_based.pbvi import PBVI
+from solver.point_based.perseus import Perseus
+from solver.search.hsvi import HSVI
+from solver.search.sarsop import SARSOP
 from tests.conftest import BENCHMARK_MODELS, needs_shared
 
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from solver.graph_sweep import sweep_upper
-from solver.hsvi import HSVI
-from solver.testing_models import doorbell, random_model
+from compiler.ir.testing_models import doorbell, random_model
+from solver.search.graph_sweep import sweep_upper
+from solver.search.hsvi import HSVI
 
 exact = pytest.importorskip("solver.exact", reason="solver/exact.py absent")
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from solver.hsvi import HSVI
-from solver.testing_models import random_model, tiger
+from compiler.ir.testing_models import random_model, tiger
+from solver.search.hsvi import HSVI
 
 
 def test_every_node_keeps_lower_below_upper() -> None:

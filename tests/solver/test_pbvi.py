@@ -6,9 +6,9 @@ import time
 
 import numpy as np
 
-from solver.pbvi import MIN_DISTANCE, PBVI
-from solver.perseus import Perseus, random_beliefs
-from solver.testing_models import random_model
+from compiler.ir.testing_models import random_model
+from solver.point_based.pbvi import MIN_DISTANCE, PBVI
+from solver.point_based.perseus import Perseus, random_beliefs
 
 
 def test_pbvi_expansion_adds_distinct_probability_vectors() -> None:

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from solver.plot import PNG_SIGNATURE, plot_history
-from solver.policy import BoundsHistory
+from solver.policy.alpha import BoundsHistory
 
 
 def _history(upper_inf: bool = False) -> BoundsHistory:

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from compiler.errors import ModelFileError
-from solver.policy import AlphaVectorPolicy, BoundsHistory
-from solver.policy_io import load_policy, save_policy
-from solver.testing_models import tiger
+from compiler.ir.testing_models import tiger
+from solver.policy.alpha import AlphaVectorPolicy, BoundsHistory
+from solver.policy.files import load_policy, save_policy
 
 
 def _policy() -> AlphaVectorPolicy:

@@ -12,12 +12,12 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from compiler.errors import ModelFileError
-from compiler.model import Model
-from compiler.space import FactoredSpace, Variable
-from solver.policy import AlphaVectorPolicy
-from solver.policy_xml import one_step_value, read_policy, write_policy
-from solver.state_split import MomdpLayout
-from solver.testing_models import tiger
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
+from compiler.ir.testing_models import tiger
+from solver.policy.alpha import AlphaVectorPolicy
+from solver.policy.momdp import MomdpLayout
+from solver.policy.sarsop_xml import one_step_value, read_policy, write_policy
 
 DATA = Path(__file__).resolve().parents[1] / "data" / "policies"
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from compiler.model import Model
+from compiler.ir.model import Model
+from compiler.ir.testing_models import random_model, tiger
 from solver import AlphaVectorPolicy, solve
-from solver.sarsop import SARSOP, ValueBins
-from solver.testing_models import random_model, tiger
+from solver.search.sarsop import SARSOP, ValueBins
 
 
 def finite_horizon_bracket(model: Model, horizon: int) -> tuple[float, float]:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from solver.sarsop import SARSOP
-from solver.search import BoundSearch
-from solver.testing_models import doorbell, random_model
+from compiler.ir.testing_models import doorbell, random_model
+from solver.search.engine import BoundSearch
+from solver.search.sarsop import SARSOP
 
 exact = pytest.importorskip("solver.exact", reason="solver/exact.py absent")
 
@@ -83,8 +83,8 @@ def test_the_compiled_upper_backup_matches_the_python_one(seed: int, states: int
 
 @pytest.mark.parametrize("seed", [0, 5])
 def test_the_compiled_successors_are_bit_identical_to_numpy(seed: int) -> None:
-    from solver.kernels import SolverModel
-    from solver.successor_kernel import compiled_successors
+    from solver.kernels.solver_model import SolverModel
+    from solver.kernels.successors import compiled_successors
 
     kernel = compiled_successors()
     if kernel is None:

@@ -7,11 +7,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler.model import belief_update
+from compiler.ir.model import belief_update
+from compiler.ir.testing_models import TIGER_VALUE, random_model, tiger
 from solver.exact import exact_value_iteration
-from solver.policy import AlphaVectorPolicy
-from solver.simulate import BatchFilter, Controller, RowSampler, simulate
-from solver.testing_models import TIGER_VALUE, random_model, tiger
+from solver.policy.alpha import AlphaVectorPolicy
+from solver.simulation import BatchFilter, Controller, RowSampler, simulate
 
 
 @pytest.fixture(scope="module")
@@ -193,8 +193,8 @@ def test_fully_observed_variables_condition_the_beliefs(dense):
 
 
 def test_initial_value_sees_the_observed_variables_first():
-    from solver.policy_xml import read_policy
-    from solver.simulate import initial_value
+    from solver.policy.sarsop_xml import read_policy
+    from solver.simulation import initial_value
     from tests.solver.test_policy_xml import DATA, valve2
 
     model = valve2()

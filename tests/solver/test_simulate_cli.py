@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from compiler.cli import main
-from solver.policy import AlphaVectorPolicy
-from solver.policy_io import save_policy
-from solver.simulate import simulate
-from solver.testing_models import tiger
+from compiler.ir.testing_models import tiger
+from solver.policy.alpha import AlphaVectorPolicy
+from solver.policy.files import save_policy
+from solver.simulation import simulate
 from tests.conftest import BENCHMARK_MODELS, PROJECT, needs_shared
 
 # a converged tiger policy (SARSOP's five vectors, as pomdpsol prints them)

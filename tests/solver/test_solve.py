@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from compiler.errors import PomdpcError
+from compiler.ir.testing_models import TIGER_VALUE, tiger
 from solver import METHODS, AlphaVectorPolicy, solve
-from solver.testing_models import TIGER_VALUE, tiger
 
 # hsvi and sarsop close the gap on tiger in about a second; pbvi/perseus run to convergence
 TIMEOUTS = {"sarsop": 20.0, "hsvi": 20.0, "pbvi": 8.0, "perseus": 8.0}

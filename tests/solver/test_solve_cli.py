@@ -7,8 +7,8 @@ import json
 import pytest
 
 from compiler.cli import main
+from compiler.ir.testing_models import TIGER_VALUE, tiger
 from solver import AlphaVectorPolicy
-from solver.testing_models import TIGER_VALUE, tiger
 
 
 @pytest.fixture
@@ -51,7 +51,7 @@ def test_missing_model_is_an_error_not_a_traceback(tmp_path, capsys) -> None:  #
 
 
 def test_sarsop_policy_xml_output_reads_back(tiger_file, tmp_path, capsys) -> None:  # noqa: ANN001
-    from solver.policy_xml import read_policy
+    from solver.policy.sarsop_xml import read_policy
 
     out = tmp_path / "tiger.policy"
     assert main(["solve", str(tiger_file), "--timeout", "20", "--quiet", "-o", str(out)]) == 0

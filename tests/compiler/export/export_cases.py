@@ -13,8 +13,8 @@ import pytest
 
 from compiler.errors import ValidationError
 from compiler.io import load_model
-from compiler.model import Model
-from compiler.space import FactoredSpace, Variable
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
 from tests.conftest import BENCHMARK_MODELS, PROJECT, shared_models
 
 #: the acceptance criterion: every classic benchmark under this many states is exported

@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from conftest import BENCHMARK_MODELS, needs_shared, shared_models
 
-from compiler.export.cassandra import read, write
-from compiler.model import Model
+from compiler.formats.cassandra.file import read, write
+from compiler.ir.model import Model
 
 FILES = shared_models("*.pomdp") + shared_models("*.POMDP")
 

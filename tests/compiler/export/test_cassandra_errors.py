@@ -7,7 +7,7 @@ import pytest
 
 from compiler.cli import main
 from compiler.errors import ModelFileError
-from compiler.export.cassandra import read
+from compiler.formats.cassandra.file import read
 from compiler.io import load_model
 
 HEADER = "discount: 0.9\nstates: a b\nactions: go stay\nobservations: x y\n"

@@ -11,7 +11,7 @@ import pytest
 from conftest import PROJECT, needs_shared, shared_models
 from test_cassandra_benchmarks import listed_sizes
 
-from compiler.export.cassandra import read, write
+from compiler.formats.cassandra.file import read, write
 
 #: pomdp-toolkit builds dense |S| x |A| x |S| x |Z| reward tables: small models only
 DENSE_LIMIT = 2_000_000

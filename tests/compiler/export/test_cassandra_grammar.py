@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from compiler.errors import PomdpcWarning
-from compiler.export.cassandra import read
+from compiler.formats.cassandra.file import read
 
 LEAKY_VALVE = """\
 # leaky valve

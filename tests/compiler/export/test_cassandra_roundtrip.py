@@ -10,9 +10,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from compiler.errors import PomdpcWarning, ValidationError
-from compiler.export.cassandra import KEYWORDS, mangle_names, read, write
-from compiler.model import Model
-from compiler.space import FactoredSpace, Variable
+from compiler.formats.cassandra.file import KEYWORDS, mangle_names, read, write
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
 
 NAME_CHARS = st.characters(
     codec="utf-8", categories=["L", "N", "P", "S", "Zs"], include_characters="|-_:*#"

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_cassandra_benchmarks import naive_interpretation
 
-from compiler.export.cassandra import read
+from compiler.formats.cassandra.file import read
 
 PROBABILITIES = st.sampled_from(["0", "0.25", "0.5", "1", "0.125"])
 REWARDS = st.sampled_from(["0", "1", "-2.5", "10", "3e-1"])

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from compiler.errors import ValidationError
-from compiler.export import drn
-from compiler.model import Model
+from compiler.formats import drn
+from compiler.ir.model import Model
 from tests.compiler.export.export_cases import (
     benchmark_files,
     exportable,

@@ -16,9 +16,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from compiler.errors import PomdpcWarning, ValidationError
-from compiler.export import pddl as export
-from compiler.model import Model
-from compiler.space import FactoredSpace
+from compiler.formats import pddl as export
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace
 from tests.compiler.export.export_cases import (
     benchmark_files,
     load,

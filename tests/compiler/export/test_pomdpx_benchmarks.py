@@ -12,7 +12,8 @@ from test_cassandra_benchmarks import listed_sizes
 from test_pomdpx_roundtrip import schema
 
 from compiler.errors import ValidationError
-from compiler.export import cassandra, pomdpx
+from compiler.formats.cassandra import file as cassandra
+from compiler.formats.pomdpx import file as pomdpx
 
 HUGE = "RockSample_11_11.pomdpx"
 PX_FILES = [p for p in shared_models("*.pomdpx") if p.name != HUGE]

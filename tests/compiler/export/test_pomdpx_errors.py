@@ -9,9 +9,9 @@ from test_cassandra_errors import position
 from test_pomdpx_grammar import B0, O_HALF, T_IDENTITY, VALVE2, flat_file, reward
 
 from compiler.errors import ModelFileError, ValidationError
-from compiler.export.pomdpx import read, write
-from compiler.model import Model
-from compiler.space import FactoredSpace
+from compiler.formats.pomdpx.file import read, write
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace
 
 GOOD = flat_file(B0 + T_IDENTITY + O_HALF + reward("act", ("*", 1)))
 

@@ -5,7 +5,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from compiler.export.pomdpx_factors import DASH, STAR, FactorTable, expand
+from compiler.formats.pomdpx.factors import DASH, STAR, FactorTable, expand
 
 VALUES = st.sampled_from([0.0, 0.25, 0.5, 1.0])
 

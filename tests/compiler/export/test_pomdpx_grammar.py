@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from compiler.errors import PomdpcWarning
-from compiler.export.pomdpx import read
+from compiler.formats.pomdpx.file import read
 
 VALVE2 = """<?xml version="1.0" encoding="UTF-8"?>
 <pomdpx version="1.0" id="valve2">

@@ -12,9 +12,9 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from test_cassandra_roundtrip import models
 
-from compiler.export.pomdpx import read, write
-from compiler.model import Model
-from compiler.space import FactoredSpace, Variable
+from compiler.formats.pomdpx.file import read, write
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
 
 XSD = SHARED / "benchmarks" / "schemas" / "pomdpx.xsd"
 

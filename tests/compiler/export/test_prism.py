@@ -8,8 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from compiler.export import drn, prism
-from compiler.model import Model
+from compiler.formats import drn, prism
+from compiler.ir.model import Model
 from tests.compiler.export.export_cases import (
     benchmark_files,
     exportable,

@@ -13,9 +13,10 @@ import warnings
 import numpy as np
 import pytest
 
-from compiler.export import rddl, rddl_tables
-from compiler.model import Model
-from compiler.space import FactoredSpace
+from compiler.formats.rddl import tables as rddl_tables
+from compiler.formats.rddl import writer as rddl
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace
 from tests.compiler.export.export_cases import (
     benchmark_files,
     load,

@@ -10,9 +10,9 @@ import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler.export.factoring import drop_independent_axes, factors, marginals
-from compiler.export.lexical import DRN_NAMES, PDDL_NAMES, RDDL_NAMES, positional
-from compiler.space import FactoredSpace, Variable
+from compiler.formats.factoring import drop_independent_axes, factors, marginals
+from compiler.formats.lexical import DRN_NAMES, PDDL_NAMES, RDDL_NAMES, positional
+from compiler.ir.space import FactoredSpace, Variable
 
 sizes = st.lists(st.integers(1, 4), min_size=1, max_size=3)
 

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from compiler.export import rddl
-from compiler.gym import PomdpEnv
+from compiler.formats.rddl import writer as rddl
+from runtime.gym import PomdpEnv
 from tests.compiler.export.export_cases import load, tiger, valve2
 from tests.conftest import BENCHMARK_MODELS
 

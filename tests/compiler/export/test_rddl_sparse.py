@@ -14,11 +14,11 @@ import scipy.sparse as sp
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from compiler.export import rddl
-from compiler.export.rddl_sparse import Cost, choose, costs, joint_cpf, slots
-from compiler.export.rddl_tables import Fluent, Names
-from compiler.model import Model
-from compiler.space import FactoredSpace
+from compiler.formats.rddl import writer as rddl
+from compiler.formats.rddl.sparse import Cost, choose, costs, joint_cpf, slots
+from compiler.formats.rddl.tables import Fluent, Names
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace
 from tests.compiler.export.export_cases import load, tiger, valve2
 from tests.conftest import BENCHMARK_MODELS, needs_shared
 

@@ -1,0 +1,205 @@
+"""POMDPX, APPL/SARSOP's factored XML: :func:`read` and :func:`write`.
+
+:func:`write` emits a factored file when the model's dynamics factor: one ``<StateVar>`` per
+state variable (``fullyObs`` from :attr:`Variable.observed`, so SARSOP solves a MOMDP), one
+``<CondProb>`` per variable over its true parents only, one ``<ObsVar>`` per observation
+variable when ``O`` factors too, rewards as one ``<Func>`` over the variables they depend on,
+and the initial belief per variable. When ``T`` (or ``b0``) is not the product of
+per-variable conditionals, the states are written as one joint ``<StateVar>`` instead (and
+likewise the observations). The file begins with ``<?xml`` (SARSOP sniffs it), uses only
+``TBL`` tables, ``identity`` where a variable keeps its value, and ``uniform`` nowhere.
+Original names and spaces travel in ``<Description>`` as ``pomdpc-names: {json}``, so
+:func:`read` gives back the model's own spaces.
+
+Examples
+--------
+>>> import tempfile, pathlib, numpy as np
+>>> from compiler.ir.model import Model
+>>> from compiler.ir.space import FactoredSpace, Variable
+>>> S = FactoredSpace([Variable("power", ("off", "on"), observed=True),
+...                    Variable("valve", ("ok", "leaking"))])
+>>> A = FactoredSpace.flat(["wait", "toggle"], "action")
+>>> Z = FactoredSpace.flat(["dry", "wet"], "observation")
+>>> keep, flip = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])
+>>> leak = np.array([[0.9, 0.1], [0.0, 1.0]])
+>>> T = [np.kron(keep, leak), np.kron(flip, leak)]
+>>> O = [np.tile([[0.8, 0.2], [0.3, 0.7]], (2, 1))] * 2
+>>> m = Model(S, A, Z, T, O, np.zeros((4, 2)), np.array([0.8, 0.2, 0, 0]), 0.95)
+>>> path = pathlib.Path(tempfile.mkdtemp()) / "valve.pomdpx"
+>>> write(m, path)
+>>> text = path.read_text()
+>>> text.startswith("<?xml"), text.count("<StateVar "), 'fullyObs="true"' in text
+(True, 2, True)
+>>> bool(read(path).allclose(m))
+True
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import warnings
+from pathlib import Path
+from typing import Any
+
+from compiler.errors import ValidationError
+from compiler.formats.cassandra.file import read_file_bytes
+from compiler.formats.pomdpx.reader import PomdpxReader, build_arrays
+from compiler.formats.pomdpx.writer import NAMES_HEADER, write_pomdpx, written_spaces
+from compiler.formats.pomdpx.xml_tree import parse_text
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
+
+_HEADER = re.compile(r"pomdpc-names:\s*(\{.*\})", re.DOTALL)
+
+
+def read(path: str | os.PathLike[str]) -> Model:
+    """Read a POMDPX file.
+
+    Parameters
+    ----------
+    path : path-like
+        The ``.pomdpx`` file.
+
+    Returns
+    -------
+    Model
+        States as a :class:`FactoredSpace` with one variable per ``<StateVar>`` (declaration
+        order, last fastest, ``observed`` from ``fullyObs``), named after ``vnamePrev`` /
+        ``vnameCurr`` without their ``_0`` / ``_1``; one observation variable per
+        ``<ObsVar>``; the spaces of a ``pomdpc-names:`` description when the file has one.
+
+    Raises
+    ------
+    ModelFileError
+        At the line of the offending element: malformed XML, unknown variables or values,
+        tables of the wrong length, non-TBL parameters, a missing file.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "one.pomdpx"
+    >>> _ = path.write_text('''<?xml version="1.0"?><pomdpx version="1.0">
+    ... <Discount>0.9</Discount><Variable>
+    ... <StateVar vnamePrev="x_0" vnameCurr="x_1"><ValueEnum>a b</ValueEnum></StateVar>
+    ... <ObsVar vname="z"><NumValues>2</NumValues></ObsVar>
+    ... <ActionVar vname="act"><ValueEnum>go</ValueEnum></ActionVar>
+    ... <RewardVar vname="r"/></Variable>
+    ... <InitialStateBelief><CondProb><Var>x_0</Var><Parent>null</Parent>
+    ... <Parameter><Entry><Instance>-</Instance><ProbTable>uniform</ProbTable></Entry>
+    ... </Parameter></CondProb></InitialStateBelief>
+    ... <StateTransitionFunction><CondProb><Var>x_1</Var><Parent>x_0</Parent><Parameter>
+    ... <Entry><Instance>- -</Instance><ProbTable>identity</ProbTable></Entry></Parameter>
+    ... </CondProb></StateTransitionFunction>
+    ... <ObsFunction><CondProb><Var>z</Var><Parent>x_1</Parent><Parameter>
+    ... <Entry><Instance>* -</Instance><ProbTable>0.5 0.5</ProbTable></Entry></Parameter>
+    ... </CondProb></ObsFunction>
+    ... <RewardFunction><Func><Var>r</Var><Parent>x_0</Parent><Parameter>
+    ... <Entry><Instance>b</Instance><ValueTable>1</ValueTable></Entry></Parameter>
+    ... </Func></RewardFunction></pomdpx>''')
+    >>> m = read(path)
+    >>> m.states.names(), m.observations.names(), m.R.ravel().tolist()
+    (['a', 'b'], ['o0', 'o1'], [0.0, 1.0])
+    """
+    file = Path(path)
+    reader = PomdpxReader(parse_text(read_file_bytes(file), str(file)), str(file))
+    reader.read_header()
+    arrays = build_arrays(reader)
+    states = FactoredSpace(
+        Variable(_stem(prev.name, curr.name), tuple(prev.values), prev.observed)
+        for prev, curr in reader.state_vars
+    )
+    observations = (
+        FactoredSpace(Variable(o.name, tuple(o.values)) for o in reader.obs_vars)
+        if reader.obs_vars
+        else FactoredSpace.flat(["none"], "observation")
+    )
+    actions = FactoredSpace.flat(reader.action.values, reader.action.name)
+    spaces = {"states": states, "actions": actions, "observations": observations}
+    sense = "reward"
+    description = reader.root.child("Description")
+    header = _HEADER.search(description.text) if description is not None else None
+    if header is not None:
+        restored, problem = _restore(header.group(1), spaces)
+        if problem is None:
+            spaces.update({k: v for k, v in restored.items() if k in spaces})
+            sense = restored.get("sense", sense)
+        else:
+            reader.warn(f"ignored the '{NAMES_HEADER}' description: {problem}", description)
+    for warning in reader.warnings:
+        warnings.warn(warning, stacklevel=2)
+    return Model(
+        states=spaces["states"],
+        actions=spaces["actions"],
+        observations=spaces["observations"],
+        T=arrays["T"],
+        O=arrays["O"],
+        R=arrays["R"],
+        b0=arrays["b0"],
+        discount=reader.discount,
+        sense=sense,  # type: ignore[arg-type]
+        name=file.stem,
+        metadata={
+            "source": str(file),
+            "format": "pomdpx",
+            "warnings": [w.format() for w in reader.warnings],
+        },
+    )
+
+
+def _stem(prev: str, curr: str) -> str:
+    """``robot_0`` / ``robot_1`` -> ``robot``; other naming schemes keep ``vnameCurr``."""
+    if prev.endswith("_0") and curr.endswith("_1") and prev[:-2] == curr[:-2] and prev[:-2]:
+        return prev[:-2]
+    return curr
+
+
+def _restore(payload: str, spaces: dict[str, FactoredSpace]) -> tuple[dict[str, Any], str | None]:
+    try:
+        data = json.loads(payload)
+        restored: dict[str, Any] = {
+            key: FactoredSpace.from_json(data[key]) for key in spaces if key in data
+        }
+    except (ValueError, KeyError, TypeError) as exc:
+        return {}, f"it is not valid ({exc})"
+    for key, space in restored.items():
+        if space.size != spaces[key].size:
+            return {}, f"it has {space.size} {key}, the file declares {spaces[key].size}"
+    expected = written_spaces(restored, data.get("layout", {}))
+    for key, space in expected.items():
+        if key in spaces and [v.values for v in space.variables] != [
+            v.values for v in spaces[key].variables
+        ]:
+            return {}, f"its {key} do not match the values declared in the file"
+    if data.get("sense") in ("reward", "cost"):
+        restored["sense"] = data["sense"]
+    return restored, None
+
+
+def write(model: Model, path: str | os.PathLike[str]) -> None:
+    """Write ``model`` as POMDPX, factored where its dynamics factor, atomically.
+
+    Parameters
+    ----------
+    model : Model
+        A model with a discount below 1 and finite, non-negative probabilities.
+    path : path-like
+        The output file.
+
+    Raises
+    ------
+    ValidationError
+        If the discount is 1 or more (SARSOP aborts and the POMDPX schema forbids it), or
+        the model holds values no file can (NaN, negative probabilities).
+    """
+    if not model.discount < 1.0:
+        raise ValidationError(
+            f"POMDPX needs a discount below 1, the model has {model.discount!r}",
+            hint="SARSOP aborts on discount >= 1 and the POMDPX schema forbids it; "
+            "write .pomdp instead or lower the discount",
+        )
+    write_pomdpx(model, path)
+
+
+__all__ = ["read", "write", "NAMES_HEADER"]

@@ -1,0 +1,133 @@
+"""Checks every exporter runs before writing: no consumer can be trusted to check.
+
+Storm reads DRN rows without summing them, pyRDDLGym checks a ``Discrete`` only on the branch
+it samples, and classical planners never see probabilities at all, so a broken model would
+be exported silently. :func:`require_well_formed` refuses it with the first offending row.
+
+Rows within Cassandra's tolerance of 1 (the classic benchmarks hold rows such as
+``0.066667 * 15``) are accepted, and :func:`normalised` rescales them to sum to 1 in double
+precision, which pyRDDLGym (``np.allclose``) and pypddl (sum at most 1) need.
+
+Examples
+--------
+>>> import numpy as np
+>>> from compiler.ir.model import Model
+>>> from compiler.ir.space import FactoredSpace
+>>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+>>> Z = FactoredSpace.flat(["z"], "observation")
+>>> m = Model(S, A, Z, [np.array([[1.0, 0.0], [0.5, 0.4]])], [np.ones((2, 1))],
+...           np.zeros((2, 1)), [1.0, 0.0], 0.9)
+>>> require_well_formed(m, "rddl")  # doctest: +ELLIPSIS
+Traceback (most recent call last):
+...
+compiler.errors.ValidationError: error: cannot export to rddl: T[go] row 'b' sums to 0.9, not 1 ...
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import scipy.sparse as sp
+
+from compiler.errors import ValidationError
+from compiler.ir.model import Model
+
+#: Row sums may differ from 1 by this much (Cassandra's parsers, pomdp-solve and SARSOP's).
+ROW_TOLERANCE = 1e-5
+
+
+def _bad_row(matrix: sp.csr_matrix) -> tuple[int, str] | None:
+    """The first row with a negative entry or a sum off 1, and what is wrong with it."""
+    if matrix.nnz and matrix.data.min() < 0:
+        first = int(np.flatnonzero(matrix.data < 0)[0])
+        return int(np.searchsorted(matrix.indptr, first, side="right")) - 1, "has a negative entry"
+    sums = np.asarray(matrix.sum(axis=1)).ravel()
+    bad = np.flatnonzero(np.abs(sums - 1.0) > ROW_TOLERANCE)
+    return (int(bad[0]), f"sums to {float(sums[bad[0]])!r}, not 1") if bad.size else None
+
+
+def _rescaled(matrix: sp.csr_matrix) -> sp.csr_matrix:
+    sums = np.asarray(matrix.sum(axis=1)).ravel()
+    return sp.csr_matrix(sp.diags(1.0 / np.where(sums > 0, sums, 1.0)) @ matrix)
+
+
+def normalised(model: Model, format_name: str) -> Model:
+    """Check ``model`` (:func:`require_well_formed`) and return it with every row summing to 1.
+
+    Parameters
+    ----------
+    model : Model
+    format_name : str
+        Named in error messages.
+
+    Returns
+    -------
+    Model
+        ``model`` itself if nothing needs rescaling, else a copy with rescaled T, O and b0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.ir.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> m = Model(S, A, FactoredSpace.flat(["z"], "o"), [[[0.333333, 0.666666], [0, 1]]],
+    ...           [np.ones((2, 1))], np.zeros((2, 1)), [1.0, 0.0], 0.9)
+    >>> float(normalised(m, "drn").T[0].sum(axis=1).max())
+    1.0
+    """
+    require_well_formed(model, format_name)
+    exact = (
+        all(
+            np.array_equal(np.asarray(m.sum(axis=1)).ravel(), np.ones(m.shape[0]))
+            for m in (*model.T, *model.O)
+        )
+        and float(model.b0.sum()) == 1.0
+    )
+    if exact:
+        return model
+    return dataclasses.replace(
+        model,
+        T=[_rescaled(t) for t in model.T],
+        O=[_rescaled(o) for o in model.O],
+        b0=model.b0 / model.b0.sum(),
+    )
+
+
+def require_well_formed(model: Model, format_name: str) -> None:
+    """Raise :class:`ValidationError` unless T, O and b0 are distributions and R, γ are finite.
+
+    Parameters
+    ----------
+    model : Model
+        The model about to be exported.
+    format_name : str
+        Named in the message (``"rddl"``, ``"drn"``, ...).
+
+    Raises
+    ------
+    ValidationError
+        Naming the first non-stochastic row (action and state names) or bad scalar.
+
+    Examples
+    --------
+    >>> from compiler.ir.examples import valve
+    >>> require_well_formed(valve(), "drn")  # silent when the model is fine
+    """
+    prefix = f"cannot export to {format_name}: "
+    for kind, mats in (("T", model.T), ("O", model.O)):
+        for a, matrix in enumerate(mats):
+            bad = _bad_row(matrix)
+            if bad is not None:
+                row, problem = bad
+                raise ValidationError(
+                    f"{prefix}{kind}[{model.actions.name(a)}] row "
+                    f"'{model.states.name(row)}' {problem}",
+                    hint="fix the model, e.g. normalise that row",
+                )
+    if abs(float(model.b0.sum()) - 1.0) > ROW_TOLERANCE or model.b0.min() < 0:
+        raise ValidationError(f"{prefix}the initial belief b0 is not a distribution")
+    if not np.all(np.isfinite(model.R)):
+        raise ValidationError(f"{prefix}R holds a non-finite reward")
+    if not 0.0 < model.discount <= 1.0:
+        raise ValidationError(f"{prefix}discount {model.discount} is outside (0, 1]")

@@ -1,0 +1,347 @@
+"""The IR every tier reads and writes: :class:`Model`, a flat POMDP over factored spaces.
+
+Axis conventions (fixed; every solver, exporter and the runtime relies on them):
+
+- ``T[a]`` : ``scipy.sparse.csr_matrix`` of shape ``(|S|, |S'|)``, ``T[a][s, s'] = P(s' | s, a)``.
+- ``O[a]`` : CSR of shape ``(|S'|, |O|)``, ``O[a][s', o] = P(o | s', a)`` (indexed by the
+  *end* state, as in Cassandra's format).
+- ``R``    : dense ``(|S|, |A|)``, the expected immediate **reward** ``R(s, a)`` to maximise.
+  A model read from costs (``values: cost``) stores ``R = -cost`` and remembers
+  ``sense = "cost"`` so writers can say where it came from. Rewards given per
+  ``(s, a, s')`` or ``(s, a, s', o)`` are folded into ``R(s, a)`` with :func:`expected_reward`.
+- ``b0``   : dense ``(|S|,)`` initial belief.
+
+A model never holds a dense ``|S| x |S|`` matrix; at 10^5 states only the non-zeros exist.
+
+Examples
+--------
+>>> import numpy as np
+>>> from compiler.ir.space import FactoredSpace
+>>> S = FactoredSpace.flat(["ok", "leaking"])
+>>> A = FactoredSpace.flat(["wait", "repair"], "action")
+>>> Z = FactoredSpace.flat(["dry", "wet"], "observation")
+>>> T = [np.array([[0.9, 0.1], [0.0, 1.0]]), np.array([[1.0, 0.0], [1.0, 0.0]])]
+>>> O = [np.array([[0.8, 0.2], [0.3, 0.7]])] * 2
+>>> R = np.array([[0.0, -5.0], [-10.0, -5.0]])
+>>> m = Model(S, A, Z, T, O, R, b0=np.array([0.8, 0.2]), discount=0.95, name="valve")
+>>> m.num_states, m.num_actions, m.num_observations
+(2, 2, 2)
+>>> float(m.T[0][0, 1])
+0.1
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+import scipy.sparse as sp
+
+from compiler.ir.space import FactoredSpace
+
+FORMAT_VERSION = 1
+Sense = Literal["reward", "cost"]
+
+
+def _as_csr(matrix: Any, shape: tuple[int, int], what: str) -> sp.csr_matrix:
+    csr = sp.csr_matrix(matrix, dtype=np.float64)
+    if csr.shape != shape:
+        raise ValueError(f"{what} has shape {csr.shape}, expected {shape}")
+    csr.sum_duplicates()
+    csr.eliminate_zeros()
+    csr.sort_indices()
+    return csr
+
+
+@dataclass
+class Model:
+    """A flat POMDP whose state, action and observation spaces may be factored.
+
+    Parameters
+    ----------
+    states, actions, observations : FactoredSpace
+        The named spaces; flat models use one-variable spaces.
+    T : sequence of sparse or dense matrices
+        ``T[a]`` of shape ``(|S|, |S|)``; converted to sorted CSR without explicit zeros.
+    O : sequence of sparse or dense matrices
+        ``O[a]`` of shape ``(|S|, |O|)``, indexed by the end state.
+    R : array_like
+        ``(|S|, |A|)`` expected immediate rewards.
+    b0 : array_like
+        Initial belief over states.
+    discount : float
+        Discount factor in ``(0, 1]``.
+    sense : {"reward", "cost"}
+        How the source stated R; ``R`` itself is always a reward (see module docstring).
+    labels : mapping str -> bool array
+        Atomic propositions over states (for LTL specifications and PDDL goals).
+    name : str
+        Model name (file stem of exports).
+    provenance : list of dict
+        JSON-ready records of the ops that built the model (written by the compiler).
+    metadata : dict
+        Free JSON-ready information (source file, reader warnings, ...).
+    """
+
+    states: FactoredSpace
+    actions: FactoredSpace
+    observations: FactoredSpace
+    T: list[sp.csr_matrix]
+    O: list[sp.csr_matrix]
+    R: np.ndarray
+    b0: np.ndarray
+    discount: float
+    sense: Sense = "reward"
+    labels: dict[str, np.ndarray] = field(default_factory=dict)
+    name: str = "model"
+    provenance: list[dict[str, Any]] = field(default_factory=list)
+    metadata: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        n_s, n_a, n_o = self.states.size, self.actions.size, self.observations.size
+        if len(self.T) != n_a or len(self.O) != n_a:
+            raise ValueError(
+                f"expected {n_a} transition and observation matrices, "
+                f"got {len(self.T)} and {len(self.O)}"
+            )
+        self.T = [_as_csr(t, (n_s, n_s), f"T[{a}]") for a, t in enumerate(self.T)]
+        self.O = [_as_csr(o, (n_s, n_o), f"O[{a}]") for a, o in enumerate(self.O)]
+        self.R = np.array(self.R, dtype=np.float64).reshape(n_s, n_a)
+        self.b0 = np.array(self.b0, dtype=np.float64).reshape(n_s)
+        self.discount = float(self.discount)
+        if self.sense not in ("reward", "cost"):
+            raise ValueError(f"sense must be 'reward' or 'cost', not {self.sense!r}")
+        self.labels = {
+            str(k): np.asarray(v, dtype=bool).reshape(n_s) for k, v in self.labels.items()
+        }
+
+    # -- sizes -----------------------------------------------------------------------
+    @property
+    def num_states(self) -> int:
+        """|S|."""
+        return self.states.size
+
+    @property
+    def num_actions(self) -> int:
+        """|A|."""
+        return self.actions.size
+
+    @property
+    def num_observations(self) -> int:
+        """|O|."""
+        return self.observations.size
+
+    @property
+    def nnz_T(self) -> int:
+        """Stored non-zeros over all ``T[a]``."""
+        return int(sum(t.nnz for t in self.T))
+
+    @property
+    def nnz_O(self) -> int:
+        """Stored non-zeros over all ``O[a]``."""
+        return int(sum(o.nnz for o in self.O))
+
+    @property
+    def observed_variables(self) -> list[str]:
+        """Names of the state variables marked fully observed (mixed observability)."""
+        return [v.name for v in self.states.variables if v.observed]
+
+    def summary(self) -> dict[str, Any]:
+        """Sizes and scalars as a JSON-ready dict (what ``pomdpc info --json`` prints)."""
+        return {
+            "name": self.name,
+            "states": self.num_states,
+            "actions": self.num_actions,
+            "observations": self.num_observations,
+            "discount": self.discount,
+            "nnz_T": self.nnz_T,
+            "nnz_O": self.nnz_O,
+            "sense": self.sense,
+            "state_variables": [v.name for v in self.states.variables],
+            "observed_variables": self.observed_variables,
+            "labels": sorted(self.labels),
+        }
+
+    # -- equality (used by round-trip tests) -----------------------------------------
+    def allclose(self, other: Model, *, rtol: float = 1e-12, atol: float = 1e-12) -> bool:
+        """True if both models have equal spaces and numerically equal T, O, R, b0, discount."""
+        if (self.states, self.actions, self.observations) != (
+            other.states,
+            other.actions,
+            other.observations,
+        ):
+            return False
+        for mine, theirs in zip(self.T + self.O, other.T + other.O, strict=True):
+            diff = mine - theirs
+            if diff.nnz and not np.allclose(diff.data, 0.0, atol=atol + rtol):
+                return False
+        return (
+            np.allclose(self.R, other.R, rtol=rtol, atol=atol)
+            and np.allclose(self.b0, other.b0, rtol=rtol, atol=atol)
+            and np.isclose(self.discount, other.discount, rtol=rtol, atol=atol)
+        )
+
+    # -- persistence -----------------------------------------------------------------
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Write the model losslessly as ``.npz`` (arrays) with a JSON header, atomically."""
+        from compiler.atomic import atomic_path
+
+        arrays: dict[str, np.ndarray] = {"R": self.R, "b0": self.b0}
+        for kind, mats in (("T", self.T), ("O", self.O)):
+            for a, m in enumerate(mats):
+                arrays[f"{kind}{a}_data"] = m.data
+                arrays[f"{kind}{a}_indices"] = m.indices
+                arrays[f"{kind}{a}_indptr"] = m.indptr
+        label_names = sorted(self.labels)
+        if label_names:
+            arrays["labels"] = np.stack([self.labels[k] for k in label_names])
+        header = {
+            "format": "pomdpc-model",
+            "version": FORMAT_VERSION,
+            "name": self.name,
+            "discount": self.discount,
+            "sense": self.sense,
+            "states": self.states.to_json(),
+            "actions": self.actions.to_json(),
+            "observations": self.observations.to_json(),
+            "labels": label_names,
+            "provenance": self.provenance,
+            "metadata": self.metadata,
+        }
+        arrays["header"] = np.frombuffer(json.dumps(header).encode("utf-8"), dtype=np.uint8)
+        with atomic_path(path) as tmp:
+            with open(tmp, "wb") as handle:
+                np.savez_compressed(handle, **arrays)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Model:
+        """Read a model written by :meth:`save`."""
+        from compiler.errors import Location, ModelFileError
+
+        try:
+            data = np.load(Path(path), allow_pickle=False)
+            header = json.loads(bytes(data["header"]).decode("utf-8"))
+        except (OSError, ValueError, KeyError) as exc:
+            raise ModelFileError(f"not a pomdpc model file: {exc}", Location(str(path))) from None
+        if header.get("format") != "pomdpc-model":
+            raise ModelFileError("not a pomdpc model file (no header)", Location(str(path)))
+        states = FactoredSpace.from_json(header["states"])
+        actions = FactoredSpace.from_json(header["actions"])
+        observations = FactoredSpace.from_json(header["observations"])
+        n_s, n_o = states.size, observations.size
+
+        def csr(kind: str, a: int, cols: int) -> sp.csr_matrix:
+            return sp.csr_matrix(
+                (data[f"{kind}{a}_data"], data[f"{kind}{a}_indices"], data[f"{kind}{a}_indptr"]),
+                shape=(n_s, cols),
+            )
+
+        label_names = header.get("labels", [])
+        label_array = data["labels"] if label_names else np.zeros((0, n_s), dtype=bool)
+        return cls(
+            states=states,
+            actions=actions,
+            observations=observations,
+            T=[csr("T", a, n_s) for a in range(actions.size)],
+            O=[csr("O", a, n_o) for a in range(actions.size)],
+            R=data["R"],
+            b0=data["b0"],
+            discount=header["discount"],
+            sense=header.get("sense", "reward"),
+            labels={k: label_array[i] for i, k in enumerate(label_names)},
+            name=header.get("name", Path(path).stem),
+            provenance=header.get("provenance", []),
+            metadata=header.get("metadata", {}),
+        )
+
+
+def expected_reward(
+    T: Sequence[sp.spmatrix],
+    O: Sequence[sp.spmatrix] | None = None,
+    R_sas: Sequence[Any] | None = None,
+    R_saso: Sequence[Sequence[Any]] | None = None,
+) -> np.ndarray:
+    """Fold rewards that depend on the end state (and observation) into ``R(s, a)``.
+
+    ``R(s,a) = sum_s' T[a][s,s'] R_sas[a][s,s']`` plus
+    ``sum_s' T[a][s,s'] sum_o O[a][s',o] R_saso[a][o][s,s']``.
+
+    Parameters
+    ----------
+    T : sequence of (|S|, |S|) matrices
+    O : sequence of (|S|, |O|) matrices, needed with ``R_saso``
+    R_sas : sequence of (|S|, |S|) matrices, optional
+        Reward of each transition, per action.
+    R_saso : sequence (per action) of sequences (per observation) of (|S|, |S|) matrices
+        Reward of each transition and observation.
+
+    Returns
+    -------
+    numpy.ndarray, shape (|S|, |A|)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> T = [np.array([[0.5, 0.5], [0.0, 1.0]])]
+    >>> expected_reward(T, R_sas=[np.array([[0.0, 10.0], [0.0, 2.0]])]).ravel().tolist()
+    [5.0, 2.0]
+    """
+    n_s = T[0].shape[0]
+    out = np.zeros((n_s, len(T)))
+    for a, t in enumerate(T):
+        t = sp.csr_matrix(t)
+        if R_sas is not None:
+            out[:, a] += np.asarray(t.multiply(sp.csr_matrix(R_sas[a])).sum(axis=1)).ravel()
+        if R_saso is not None:
+            if O is None:
+                raise ValueError("R(s,a,s',o) needs the observation model O")
+            o_a = sp.csr_matrix(O[a])
+            for z, r in enumerate(R_saso[a]):
+                weighted = t.multiply(sp.csr_matrix(r)) @ sp.diags(o_a[:, z].toarray().ravel())
+                out[:, a] += np.asarray(weighted.sum(axis=1)).ravel()
+    return out
+
+
+def belief_update(
+    model: Model, belief: np.ndarray, action: int, observation: int
+) -> tuple[np.ndarray, float]:
+    """Bayes filter: ``b'(s') ∝ O[a][s', o] * sum_s T[a][s, s'] b(s)``.
+
+    Parameters
+    ----------
+    model : Model
+    belief : numpy.ndarray, shape (|S|,)
+    action : int
+        Action index.
+    observation : int
+        Observation index.
+
+    Returns
+    -------
+    (numpy.ndarray, float)
+        The posterior belief and ``P(o | b, a)``; when that probability is 0 the observation
+        is impossible and the prior prediction is returned with probability 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.ir.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["l", "r"]); A = FactoredSpace.flat(["listen"], "action")
+    >>> Z = FactoredSpace.flat(["hl", "hr"], "observation")
+    >>> m = Model(S, A, Z, [np.eye(2)], [np.array([[.85, .15], [.15, .85]])],
+    ...           np.zeros((2, 1)), np.array([.5, .5]), 0.95)
+    >>> b, p = belief_update(m, m.b0, 0, 0)
+    >>> [round(float(x), 2) for x in b], round(p, 2)
+    ([0.85, 0.15], 0.5)
+    """
+    predicted = model.T[action].T @ belief
+    joint = predicted * model.O[action][:, observation].toarray().ravel()
+    total = float(joint.sum())
+    if total <= 0.0:
+        return predicted, 0.0
+    return joint / total, total

@@ -1,0 +1,186 @@
+"""The engine behind :func:`compiler.lower.build.apply_ops`: ops applied in order to sparse tables.
+
+One :class:`~compiler.lower.table.SparseTable` per (table, action) holds the matrix being
+built; :class:`Engine` checks each op, selects its actions and rows and calls its function
+(:data:`compiler.lower.functions.FUNCTIONS`) once per selected action. With ``row_filter``
+only those rows are computed (every function is row-local), which is how
+:func:`compiler.lower.build.trace_entry` replays one row cheaply; ``watch`` sees every write.
+
+Examples
+--------
+>>> from compiler.lower.op import Op
+>>> from compiler.ir.space import FactoredSpace
+>>> S = FactoredSpace.flat(["a", "b"])
+>>> engine = Engine(S, FactoredSpace.flat(["go"], "action"), S)
+>>> engine.apply(Op("set", "T", rows="a", cols="b", params={"value": 1.0}), 0)["entries"]
+1
+>>> engine.result().T[0].toarray().tolist()
+[[1.0, 1.0], [0.0, 1.0]]
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from compiler.errors import did_you_mean
+from compiler.ir.space import FactoredSpace, PatternError
+from compiler.lower.call import OpCall, op_error
+from compiler.lower.functions import FUNCTIONS
+from compiler.lower.op import TABLES, Op
+from compiler.lower.table import SparseTable
+
+
+@dataclass
+class LowerResult:
+    """The matrices the ops produced, before they are wrapped into a :class:`Model`.
+
+    Attributes
+    ----------
+    T, O : list of scipy.sparse.csr_matrix
+        Per action, ``(|S|, |S|)`` and ``(|S|, |O|)``.
+    R : numpy.ndarray
+        ``(|S|, |A|)`` as the ops wrote it (costs when the model's sense is "cost").
+    provenance : list of dict
+        One record per op (see :func:`compile_ops`).
+    """
+
+    T: list[Any]
+    O: list[Any]
+    R: np.ndarray
+    provenance: list[dict[str, Any]]
+
+
+#: ``watch(op_index, table, action, written_keys, store)`` called after each op/action.
+Watcher = Callable[[int, str, int, np.ndarray, SparseTable], None]
+
+
+class Engine:
+    """Applies ops in order to per-(table, action) sparse tables."""
+
+    def __init__(
+        self,
+        states: FactoredSpace,
+        actions: FactoredSpace,
+        observations: FactoredSpace,
+        row_filter: np.ndarray | None = None,
+        watch: Watcher | None = None,
+    ):
+        self.states, self.actions, self.observations = states, actions, observations
+        self.row_filter = row_filter
+        self.watch = watch
+        self.tables: dict[tuple[str, int], SparseTable] = {}
+
+    def table(self, name: str, action: int) -> SparseTable:
+        key = (name, action)
+        if key not in self.tables:
+            n = self.states.size
+            if name == "T":
+                self.tables[key] = SparseTable.identity(n)
+            else:
+                self.tables[key] = SparseTable(n, self.observations.size if name == "O" else 1)
+        return self.tables[key]
+
+    def apply(self, op: Op, index: int) -> dict[str, Any]:
+        _check_op(op, index)
+        action_ids = self._select(self.actions, op.actions, op, index, "actions")
+        rows = self._select(self.states, op.rows, op, index, "rows")
+        selected, subset = rows.size, None
+        if self.row_filter is not None:
+            rows, subset, _ = np.intersect1d(
+                rows, self.row_filter, assume_unique=True, return_indices=True
+            )
+        written = 0
+        shared: dict[str, Any] = {}
+        for a in action_ids.tolist():
+            call = OpCall(
+                op=op,
+                index=index,
+                table=op.table,
+                action=a,
+                rows=rows,
+                store=self.table(op.table, a),
+                states=self.states,
+                observations=self.observations,
+                action_space=self.actions,
+                other_table=functools.partial(self.table, op.table),
+                row_subset=subset,
+                op_rows=selected,
+                shared=shared,
+            )
+            keys = FUNCTIONS[op.function].apply(call)
+            written += int(np.asarray(keys).size)
+            if self.watch is not None:
+                self.watch(index, op.table, a, np.asarray(keys), call.store)
+        record = op.to_json()
+        record.update(
+            index=index,
+            where=None if op.source is None else str(op.source),
+            applied_to=_action_names(self.actions, action_ids),
+            entries=written,
+        )
+        return record
+
+    def _select(
+        self, space: FactoredSpace, pattern: Any, op: Op, index: int, what: str
+    ) -> np.ndarray:
+        try:
+            return space.select(pattern)
+        except PatternError as exc:
+            raise op_error(op, index, f"{what}: {exc.message}", exc.hint or None) from None
+
+    def result(self) -> LowerResult:
+        """The matrices built so far, as CSR; the engine's tables are released."""
+        n_a = self.actions.size
+        R = np.zeros((self.states.size, n_a))
+        for a in range(n_a):
+            column = self.table("R", a)
+            R[column.keys, a] = column.values
+        return LowerResult(
+            T=[self._csr("T", a) for a in range(n_a)],
+            O=[self._csr("O", a) for a in range(n_a)],
+            R=R,
+            provenance=[],
+        )
+
+    def _csr(self, name: str, action: int):  # noqa: ANN202 - scipy type
+        store = self.table(name, action)
+        del self.tables[(name, action)]  # free each table once converted: lower peak memory
+        store.drop_zeros()
+        return store.to_csr()
+
+
+def _action_names(actions: FactoredSpace, ids: np.ndarray) -> list[str] | dict[str, int]:
+    if ids.size <= 32:
+        return [actions.name(int(a)) for a in ids]
+    return {"count": int(ids.size)}
+
+
+def _check_op(op: Op, index: int) -> None:
+    if op.function not in FUNCTIONS:
+        raise op_error(
+            op, index, f"unknown function '{op.function}'", did_you_mean(op.function, FUNCTIONS)
+        )
+    spec = FUNCTIONS[op.function]
+    if op.table not in TABLES:
+        raise op_error(op, index, f"unknown table '{op.table}'", "expected 'T', 'O' or 'R'")
+    if op.table not in spec.tables:
+        tables = ", ".join(spec.tables)
+        raise op_error(
+            op, index, f"'{op.function}' cannot edit table {op.table}", f"it works on {tables}"
+        )
+    if not isinstance(op.params, Mapping):
+        raise op_error(op, index, "params must be a mapping")
+    for name in op.params:
+        if name not in spec.params:
+            allowed = sorted(spec.params) or ["(none)"]
+            raise op_error(
+                op,
+                index,
+                f"unknown parameter '{name}' for '{op.function}'",
+                did_you_mean(str(name), allowed),
+            )

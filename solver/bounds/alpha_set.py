@@ -1,0 +1,129 @@
+"""The lower bound: a growing set Gamma of alpha vectors, stored ``|S| x K`` (solvers.md §4).
+
+Storage is row-major over states so that the rows of a belief's support come out as one
+contiguous gather (``Gamma[supp] -> (|supp|, K)``), which is what every best-alpha search needs.
+Queries scan only the vectors from a given position on, so callers can cache their best value
+and scan only newer vectors; pruning bumps :attr:`AlphaSet.epoch` so such caches know to
+start over.
+
+Examples
+--------
+>>> import numpy as np
+>>> gamma = AlphaSet(2)
+>>> gamma.add(np.array([1.0, 0.0]), 0), gamma.add(np.array([0.0, 1.0]), 1)
+(0, 1)
+>>> value, best = gamma.best(np.array([0, 1]), np.array([[0.3], [0.7]]))
+>>> value.tolist(), best.tolist()
+([0.7], [1])
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from solver.growing import GrowingArray, GrowingMatrix
+
+#: Tolerance of pointwise dominance (as in SARSOP).
+DOMINANCE_TOLERANCE = 1e-10
+
+
+class AlphaSet:
+    """Alpha vectors with their actions.
+
+    Parameters
+    ----------
+    num_states : int
+    """
+
+    def __init__(self, num_states: int):
+        self.vectors_t = GrowingMatrix(num_states)
+        self.actions = GrowingArray(np.int64)
+        self.epoch = 0
+        self.entries_scanned = 0
+
+    @classmethod
+    def of_vectors(cls, vectors: np.ndarray) -> AlphaSet:
+        """A set holding the rows of ``vectors`` (shape ``(|A|, |S|)``), row ``a`` for action ``a``.
+
+        Examples
+        --------
+        >>> gamma = AlphaSet.of_vectors(np.array([[1.0, 0.0], [0.0, 1.0]]))
+        >>> len(gamma), gamma.actions.view().tolist()
+        (2, [0, 1])
+        """
+        gamma = cls(vectors.shape[1])
+        for action, alpha in enumerate(vectors):
+            gamma.add(alpha, action)
+        return gamma
+
+    def __len__(self) -> int:
+        return len(self.actions)
+
+    def add(self, alpha: np.ndarray, action: int) -> int:
+        """Append ``alpha`` (shape ``(|S|,)``) for ``action``; returns its position."""
+        self.vectors_t.append(alpha)
+        self.actions.append(action)
+        return len(self.actions) - 1
+
+    def vectors(self) -> np.ndarray:
+        """``(K, |S|)`` copy of the vectors."""
+        return self.vectors_t.view()[:, : len(self)].T.copy()
+
+    def policy_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(vectors, actions)``, consistent even after an interrupted :meth:`add`."""
+        count = min(len(self.vectors_t), len(self.actions))
+        return self.vectors_t.view()[:, :count].T.copy(), self.actions.view()[:count].copy()
+
+    def best(
+        self, support: np.ndarray, columns: np.ndarray, start: int = 0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Best value and position over vectors ``start:`` for each column over ``support``.
+
+        Returns ``(-inf, -1)`` for every column when there are no such vectors.
+        """
+        count = len(self.actions)
+        if start >= count:
+            m = columns.shape[1]
+            return np.full(m, -np.inf), np.full(m, -1, dtype=np.int64)
+        block = self.vectors_t.rows(support, start)[:, : count - start]
+        self.entries_scanned += block.size
+        scores = columns.T @ block  # (m, K')
+        best = np.argmax(scores, axis=1)
+        return scores[np.arange(scores.shape[0]), best], best + start
+
+    def values(self, support: np.ndarray, vals: np.ndarray) -> np.ndarray:
+        """``alpha . b`` for every vector at the sparse belief ``(support, vals)``."""
+        return vals @ self.vectors_t.rows(support)
+
+    # -- pruning --------------------------------------------------------------------
+    def keep(self, mask: np.ndarray) -> int:
+        """Keep only the vectors where ``mask`` holds; returns how many were dropped."""
+        mask = np.asarray(mask, dtype=bool)
+        dropped = int((~mask).sum())
+        if dropped:
+            self.vectors_t.replace(self.vectors_t.view()[:, mask])
+            self.actions.replace(self.actions.view()[mask])
+            self.epoch += 1
+        return dropped
+
+    def dominated(self, first_new: int) -> np.ndarray:
+        """Mask of vectors pointwise dominated by another one, comparing ``first_new:`` with all.
+
+        Only pairs involving a vector at position ``>= first_new`` are compared (the older
+        ones were compared with each other last time), so the cost is ``O(new * K * |S|)``.
+        Of two equal vectors the older one is kept.
+        """
+        gamma_t = self.vectors_t.view()
+        count = gamma_t.shape[1]
+        out = np.zeros(count, dtype=bool)
+        for j in range(first_new, count):
+            column = gamma_t[:, j : j + 1]
+            others = np.arange(count) != j
+            covers = (gamma_t >= column - DOMINANCE_TOLERANCE).all(axis=0) & others
+            covers &= ~out
+            if covers.any():
+                out[j] = True
+                continue
+            # no live vector covers j, so none equals it: whatever j covers is strictly worse
+            out |= (column >= gamma_t - DOMINANCE_TOLERANCE).all(axis=0) & others
+        return out

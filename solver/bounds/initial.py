@@ -1,0 +1,163 @@
+"""Initial value bounds: the blind-policy lower bound and the MDP / fast-informed upper bounds.
+
+Every iteration here moves monotonically towards its fixed point from the sound side, so
+stopping early (on a tolerance or an iteration cap) still gives a valid bound (solvers.md §3-4):
+
+- :func:`blind_lower_bound` iterates ``alpha_a <- R_a + discount T_a alpha_a`` from
+  ``min(0, min_s R(s,a)) / (1 - discount)``, which only increases, so every iterate is below
+  the value of "always do ``a``" and hence below the optimal value.
+- :func:`mdp_upper_bound` and :func:`fast_informed_bound` start from a super-solution and only
+  decrease; the fast-informed bound (Hauskrecht 2000) starts from the MDP Q-values.
+
+Examples
+--------
+>>> from compiler.ir.testing_models import tiger
+>>> from solver.kernels.solver_model import SolverModel
+>>> sm = SolverModel(tiger())
+>>> low = blind_lower_bound(sm)
+>>> high = fast_informed_bound(sm)
+>>> float((low @ sm.b0).max()) <= 19.3711 <= float((high @ sm.b0).max())
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from solver.kernels.solver_model import SolverModel
+
+
+def _stacked_transitions(sm: SolverModel) -> sp.csr_matrix:
+    """All ``T_a`` stacked vertically: ``(|A||S|) x |S|``."""
+    return sp.vstack(sm.T, format="csr")
+
+
+def blind_lower_bound(
+    sm: SolverModel, *, tolerance: float = 1e-5, max_iterations: int = 10_000
+) -> np.ndarray:
+    """One alpha vector per action: the value of repeating that action forever.
+
+    Parameters
+    ----------
+    sm : SolverModel
+    tolerance : float
+        Stop when the largest change of a sweep falls below this.
+    max_iterations : int
+        Cap on the sweeps (the result stays a lower bound).
+
+    Returns
+    -------
+    numpy.ndarray, shape (|A|, |S|)
+
+    Examples
+    --------
+    >>> from compiler.ir.testing_models import tiger
+    >>> round(float(blind_lower_bound(SolverModel(tiger()))[0, 0]), 3)  # listen forever
+    -20.0
+    """
+    n_s, gamma = sm.num_states, sm.discount
+    # block-diagonal T: row a*|S|+s holds T_a(s, .) shifted to columns a*|S|..., so one
+    # product applies every T_a to its own alpha_a
+    block = sp.block_diag(sm.T, format="csr")
+    start = np.minimum(sm.R.min(axis=0), 0.0) / (1.0 - gamma)
+    alpha = np.repeat(start, n_s)  # alpha_a stacked, (A |S|,)
+    rewards = sm.R.T.reshape(-1)
+    for _ in range(max_iterations):
+        new = rewards + gamma * (block @ alpha)
+        new = np.maximum(new, alpha)  # guards float round-off; the iteration only rises
+        change = float(np.max(np.abs(new - alpha)))
+        alpha = new
+        if change < tolerance:
+            break
+    return alpha.reshape(sm.num_actions, n_s)
+
+
+def mdp_upper_bound(
+    sm: SolverModel, *, tolerance: float = 1e-5, max_iterations: int = 10_000
+) -> np.ndarray:
+    """Q-values of the fully observable MDP, ``(|S|, |A|)``; ``max_a Q . b`` bounds ``V*(b)``.
+
+    Examples
+    --------
+    >>> from compiler.ir.testing_models import tiger
+    >>> q = mdp_upper_bound(SolverModel(tiger()))
+    >>> round(float(q[0].max()), 1)  # always open the right door: 10 / (1 - 0.95)
+    200.0
+    """
+    gamma = sm.discount
+    stacked = _stacked_transitions(sm)
+    start = max(float(sm.R.max()), 0.0) / (1.0 - gamma)
+    q = np.full((sm.num_states, sm.num_actions), start)
+    for _ in range(max_iterations):
+        value = q.max(axis=1)
+        new = sm.R + gamma * (stacked @ value).reshape(sm.num_actions, sm.num_states).T
+        new = np.minimum(new, q)
+        change = float(np.max(np.abs(new - q)))
+        q = new
+        if change < tolerance:
+            break
+    return q
+
+
+def _informed_operator(sm: SolverModel) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
+    """Rows ``(a, s, o)`` of ``T_a(s, s') O_a(s', o)`` as a CSR over ``s'``.
+
+    Returns the matrix and, per row, its action and start state.
+    """
+    n_s, n_o = sm.num_states, sm.num_observations
+    row_keys, cols, vals = [], [], []
+    for a, (t_a, o_a) in enumerate(zip(sm.T, sm.O, strict=True)):
+        t = t_a.tocoo()
+        o_csr = o_a.tocsr()
+        lengths = np.diff(o_csr.indptr)[t.col]
+        starts = np.repeat(o_csr.indptr[t.col], lengths)
+        offsets = np.arange(int(lengths.sum())) - np.repeat(np.cumsum(lengths) - lengths, lengths)
+        entry = starts + offsets
+        s = np.repeat(t.row, lengths)
+        row_keys.append((a * n_s + s) * n_o + o_csr.indices[entry])
+        cols.append(np.repeat(t.col, lengths))
+        vals.append(np.repeat(t.data, lengths) * o_csr.data[entry])
+    keys = np.concatenate(row_keys)
+    unique_keys, rows = np.unique(keys, return_inverse=True)
+    matrix = sp.csr_matrix(
+        (np.concatenate(vals), (rows, np.concatenate(cols))), shape=(unique_keys.size, n_s)
+    )
+    action_state = unique_keys // n_o
+    return matrix, action_state // n_s, action_state % n_s
+
+
+def fast_informed_bound(
+    sm: SolverModel,
+    *,
+    tolerance: float = 1e-5,
+    max_iterations: int = 10_000,
+    start: np.ndarray | None = None,
+) -> np.ndarray:
+    """The fast-informed bound: one vector per action, ``(|A|, |S|)``.
+
+    ``alpha_a(s) = R(s,a) + discount sum_o max_a' sum_s' T_a(s,s') O_a(s',o) alpha_a'(s')``,
+    iterated from the MDP Q-values (or ``start``), which it can only lower.
+
+    Examples
+    --------
+    >>> from compiler.ir.testing_models import tiger
+    >>> fib = fast_informed_bound(SolverModel(tiger()))
+    >>> bool(fib.max(axis=0)[0] < mdp_upper_bound(SolverModel(tiger()))[0].max())
+    True
+    """
+    gamma = sm.discount
+    operator, row_action, row_state = _informed_operator(sm)
+    flat_index = row_action * sm.num_states + row_state
+    q = mdp_upper_bound(sm, tolerance=tolerance) if start is None else start.T.copy()
+    rewards = sm.R.T.reshape(-1)
+    for _ in range(max_iterations):
+        best_next = (operator @ q).max(axis=1)
+        future = np.bincount(flat_index, best_next, minlength=sm.num_actions * sm.num_states)
+        new = (rewards + gamma * future).reshape(sm.num_actions, sm.num_states).T
+        new = np.minimum(new, q)
+        change = float(np.max(np.abs(new - q)))
+        q = new
+        if change < tolerance:
+            break
+    return q.T.copy()

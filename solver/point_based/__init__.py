@@ -1,0 +1,1 @@
+"""Point-based value iteration over a fixed belief set: PBVI and Perseus."""

@@ -1,0 +1,105 @@
+"""Saving and loading policies by file extension: ``.npz`` (ours, lossless) or ``.policy``.
+
+Examples
+--------
+>>> import tempfile, pathlib
+>>> import numpy as np
+>>> from solver.policy.alpha import AlphaVectorPolicy
+>>> folder = pathlib.Path(tempfile.mkdtemp())
+>>> policy = AlphaVectorPolicy(np.array([[1.0, 0.0], [0.0, 1.0]]), [0, 1])
+>>> for name in ("p.npz", "p.policy"):
+...     save_policy(policy, folder / name)
+...     print(name, load_policy(folder / name).vectors.tolist())
+p.npz [[1.0, 0.0], [0.0, 1.0]]
+p.policy [[1.0, 0.0], [0.0, 1.0]]
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from compiler.errors import Location, ModelFileError, did_you_mean
+from compiler.ir.model import Model
+from solver.policy.alpha import AlphaVectorPolicy
+
+#: Policy file extensions and what they hold.
+POLICY_FORMATS = {".npz": "pomdpc alpha vectors", ".policy": "SARSOP XML"}
+
+
+def _suffix(path: Path) -> str:
+    suffix = path.suffix.lower()
+    if suffix not in POLICY_FORMATS:
+        raise ModelFileError(
+            f"cannot tell the policy format of '{path.name}'",
+            Location(str(path)),
+            did_you_mean(suffix, POLICY_FORMATS)
+            if suffix
+            else "use a .npz (pomdpc) or .policy (SARSOP XML) file name",
+        )
+    return suffix
+
+
+def save_policy(
+    policy: AlphaVectorPolicy, path: str | os.PathLike[str], model: Model | None = None
+) -> None:
+    """Write ``policy`` in the format ``path``'s extension names, atomically.
+
+    Parameters
+    ----------
+    policy : AlphaVectorPolicy
+    path : path-like
+        ``.npz`` (bit-identical on load) or ``.policy`` (SARSOP XML).
+    model : Model, optional
+        Passed to :func:`solver.policy.sarsop_xml.write_policy` (size check, MOMDP layout).
+    """
+    file = Path(path)
+    if _suffix(file) == ".npz":
+        policy.save(file)
+    else:
+        from solver.policy.sarsop_xml import write_policy
+
+        write_policy(policy, file, model=model)
+
+
+def load_policy(path: str | os.PathLike[str], model: Model | None = None) -> AlphaVectorPolicy:
+    """Read a policy written by :func:`save_policy` (or by SARSOP's pomdpsol).
+
+    Parameters
+    ----------
+    path : path-like
+    model : Model, optional
+        Checks the policy against the model; required for SARSOP MOMDP-layout files.
+
+    Returns
+    -------
+    AlphaVectorPolicy
+    """
+    file = Path(path)
+    suffix = _suffix(file)
+    if not file.is_file():
+        raise ModelFileError("no such file", Location(str(file)))
+    if suffix == ".policy":
+        from solver.policy.sarsop_xml import read_policy
+
+        return read_policy(file, model)
+    policy = AlphaVectorPolicy.load(file)
+    if model is not None:
+        _check_fits(policy, model, file)
+    return policy
+
+
+def _check_fits(policy: AlphaVectorPolicy, model: Model, file: Path) -> None:
+    if policy.vectors.shape[1] != model.num_states:
+        raise ModelFileError(
+            f"the policy's vectors have {policy.vectors.shape[1]} entries but the model has "
+            f"{model.num_states} states",
+            Location(str(file)),
+            "was the policy computed for another model?",
+        )
+    if policy.num_vectors and int(policy.actions.max()) >= model.num_actions:
+        raise ModelFileError(
+            f"the policy uses action {int(policy.actions.max())} but the model has "
+            f"{model.num_actions} actions",
+            Location(str(file)),
+        )

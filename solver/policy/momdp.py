@@ -1,0 +1,79 @@
+"""SARSOP's split of a state into observed and hidden parts (mixed observability, MOMDP).
+
+A state variable marked fully observed (``Variable.observed``, POMDPX ``fullyObs="true"``)
+is seen exactly by the robot. SARSOP writes a state as ``(x, y)``: ``x`` joins the observed
+variables and ``y`` the hidden ones, each in declaration order with the last variable
+fastest. Our flat states enumerate every variable in declaration order, so flat state ``s`` is
+the pair ``(x(s), y(s))`` of its digits. Policy files (:mod:`solver.policy.sarsop_xml`) and the
+simulator (:mod:`solver.simulation`) use this correspondence.
+
+Examples
+--------
+>>> from compiler.ir.testing_models import tiger
+>>> MomdpLayout.of(tiger()).is_flat
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from compiler.ir.model import Model
+
+
+@dataclass(frozen=True)
+class MomdpLayout:
+    """Where each flat state sits in SARSOP's ``(x, y)`` split of a model.
+
+    Attributes
+    ----------
+    x, y : numpy.ndarray of int, shape (|S|,)
+        Joint observed and joint hidden index of every flat state.
+    num_x, num_y : int
+        ``numObsValue`` and ``vectorLength`` of the model's policies.
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    num_x: int
+    num_y: int
+
+    @classmethod
+    def of(cls, model: Model) -> MomdpLayout:
+        """The split of ``model``'s state space (``num_x = 1`` without observed variables).
+
+        Examples
+        --------
+        >>> from compiler.ir.model import Model
+        >>> from compiler.ir.space import FactoredSpace, Variable
+        >>> import numpy as np
+        >>> S = FactoredSpace([Variable("power", ("off", "on"), observed=True),
+        ...                    Variable("valve", ("ok", "leaking"))])
+        >>> m = Model(S, FactoredSpace.flat(["wait"], "action"),
+        ...           FactoredSpace.flat(["z"], "observation"), [np.eye(4)],
+        ...           [np.ones((4, 1))], np.zeros((4, 1)), np.full(4, 0.25), 0.95)
+        >>> layout = MomdpLayout.of(m)
+        >>> layout.x.tolist(), layout.y.tolist(), layout.num_x, layout.num_y
+        ([0, 0, 1, 1], [0, 1, 0, 1], 2, 2)
+        """
+        space = model.states
+        digits = space.decode(np.arange(space.size))
+        observed = np.array([v.observed for v in space.variables], dtype=bool)
+
+        def joint(mask: np.ndarray) -> tuple[np.ndarray, int]:
+            sizes = space.sizes[mask]
+            strides = np.ones(sizes.size, dtype=np.int64)
+            for i in range(sizes.size - 2, -1, -1):
+                strides[i] = strides[i + 1] * sizes[i + 1]
+            return digits[:, mask] @ strides, int(np.prod(sizes))
+
+        x, num_x = joint(observed)
+        y, num_y = joint(~observed)
+        return cls(x=x, y=y, num_x=num_x, num_y=num_y)
+
+    @property
+    def is_flat(self) -> bool:
+        """True when nothing is fully observed (one ``x``)."""
+        return self.num_x == 1

@@ -1,0 +1,239 @@
+"""The belief DAG of the search solvers, as struct-of-arrays (solvers.md §1, §6).
+
+Nodes are de-duplicated beliefs (hash of the support and of the values rounded to 1e-9, so
+near-identical beliefs share a node as SARSOP's heap does). A node, once expanded, owns a
+contiguous range of *edges*, one per ``(a, o)`` with ``P(o | b, a) > 1e-10``; each edge caches
+the child's lower bound, its best alpha and its upper bound (all already multiplied by
+``P(o | b, a)``), and the child's node id once a trial has gone there (-1 before).
+
+Examples
+--------
+>>> from solver.kernels.solver_model import SolverModel
+>>> from compiler.ir.testing_models import tiger
+>>> tree = BeliefTree(SolverModel(tiger()))
+>>> root = tree.add_belief(*tree.model_beliefs_root())
+>>> tree.expand(root).joint.shape
+(2, 6)
+>>> tree.add_belief(np.array([0, 1]), np.array([0.5, 0.5])) == root
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from solver.growing import GrowingArray
+from solver.kernels.solver_model import SolverModel, Successors, sparse_belief
+
+#: Floats of successor matrices kept in memory for re-use (about 200 MB).
+SUCCESSOR_CACHE_FLOATS = 25_000_000
+
+
+#: A child whose normalised belief is this close (max norm) to its parent's is the parent.
+SELF_LOOP_TOLERANCE = 1e-9
+
+
+def self_loops(idx: np.ndarray, vals: np.ndarray, succ: Successors) -> np.ndarray:
+    """Mask of the children of ``(idx, vals)`` that are that belief again.
+
+    Robots that wait, or observe nothing new, come back to the same belief; knowing which
+    edges loop lets a backup solve the loop in closed form instead of walking around it.
+
+    Examples
+    --------
+    >>> from solver.kernels.solver_model import SolverModel
+    >>> from compiler.ir.testing_models import tiger
+    >>> sm = SolverModel(tiger())
+    >>> idx, vals = np.array([0, 1]), np.array([0.5, 0.5])
+    >>> self_loops(idx, vals, sm.successors(idx, vals)).tolist()  # opening resets the tiger
+    [False, False, True, True, True, True]
+    """
+    position = np.searchsorted(succ.support, idx)
+    inside = position < succ.support.size
+    if not inside.all() or not np.array_equal(succ.support[position], idx):
+        return np.zeros(succ.actions.size, dtype=bool)
+    parent = np.zeros(succ.support.size)
+    parent[position] = vals
+    children = succ.joint / succ.probabilities
+    return np.abs(children - parent[:, None]).max(axis=0) <= SELF_LOOP_TOLERANCE
+
+
+class BeliefTree:
+    """Belief nodes, their edges and per-node bound caches.
+
+    Parameters
+    ----------
+    sm : SolverModel
+    """
+
+    def __init__(self, sm: SolverModel):
+        self.sm = sm
+        self._keys: dict[bytes, int] = {}
+        # beliefs, CSR-like
+        self.ptr = GrowingArray(np.int64, [0])
+        self.indices = GrowingArray(np.int64)
+        self.values = GrowingArray(np.float64)
+        # per node
+        self.lower = GrowingArray(np.float64)
+        self.upper = GrowingArray(np.float64)
+        self.lower_stamp = GrowingArray(np.int64)  # alpha positions already compared
+        self.lower_epoch = GrowingArray(np.int64)
+        self.best_alpha = GrowingArray(np.int64)
+        self.edge_start = GrowingArray(np.int64)  # -1 until expanded
+        self.edge_count = GrowingArray(np.int64)
+        self.upper_action = GrowingArray(np.int64)
+        self.visits = GrowingArray(np.int64)
+        self.pair = GrowingArray(np.int64)  # id of the node's newest belief-value pair
+        self.reward_start = GrowingArray(np.int64)  # R(b, .) of expanded nodes, |A| each
+        self.rewards = GrowingArray(np.float64)
+        # per edge
+        self.edge_action = GrowingArray(np.int64)
+        self.edge_probability = GrowingArray(np.float64)
+        self.edge_lower = GrowingArray(np.float64)
+        self.edge_best = GrowingArray(np.int64)
+        self.edge_upper = GrowingArray(np.float64)
+        self.edge_upper_stamp = GrowingArray(
+            np.int64
+        )  # next pair id to fold in (-1: not evaluated)
+        self.edge_child = GrowingArray(np.int64)
+        self.edge_observation = GrowingArray(np.int64)
+        self.edge_self = GrowingArray(np.bool_)  # the child is the node's own belief
+        self._successors: dict[int, Successors] = {}
+        self._cached_floats = 0
+
+    def __len__(self) -> int:
+        return len(self.lower)
+
+    def model_beliefs_root(self) -> tuple[np.ndarray, np.ndarray]:
+        """The model's initial belief as ``(idx, vals)``."""
+        return sparse_belief(self.sm.b0)
+
+    # -- nodes ----------------------------------------------------------------------
+    @staticmethod
+    def _key(idx: np.ndarray, vals: np.ndarray) -> bytes:
+        return idx.tobytes() + np.round(vals, 9).tobytes()
+
+    def find(self, idx: np.ndarray, vals: np.ndarray) -> int:
+        """Node id of the belief, or -1."""
+        return self._keys.get(self._key(idx, vals), -1)
+
+    def add_belief(self, idx: np.ndarray, vals: np.ndarray) -> int:
+        """Id of the node holding this belief, creating it (unexpanded) if new."""
+        key = self._key(idx, vals)
+        node = self._keys.get(key)
+        if node is not None:
+            return node
+        node = len(self.lower)
+        self._keys[key] = node
+        self.indices.extend(idx)
+        self.values.extend(vals)
+        self.ptr.append(len(self.indices))
+        for column, initial in (
+            (self.lower, -np.inf),
+            (self.upper, np.inf),
+            (self.lower_stamp, 0),
+            (self.lower_epoch, -1),
+            (self.best_alpha, -1),
+            (self.edge_start, -1),
+            (self.edge_count, 0),
+            (self.upper_action, -1),
+            (self.visits, 0),
+            (self.pair, -1),
+            (self.reward_start, -1),
+        ):
+            column.append(initial)
+        return node
+
+    def belief(self, node: int) -> tuple[np.ndarray, np.ndarray]:
+        """``(idx, vals)`` of a node (views)."""
+        ptr = self.ptr.view()
+        lo, hi = ptr[node], ptr[node + 1]
+        return self.indices.raw[lo:hi], self.values.raw[lo:hi]
+
+    def dense_belief(self, node: int) -> np.ndarray:
+        """The node's belief as a dense vector."""
+        out = np.zeros(self.sm.num_states)
+        idx, vals = self.belief(node)
+        out[idx] = vals
+        return out
+
+    # -- expansion ------------------------------------------------------------------
+    def is_expanded(self, node: int) -> bool:
+        """True once the node's edges exist."""
+        return bool(self.edge_start.raw[node] >= 0)
+
+    def expand(self, node: int) -> Successors:
+        """Create the node's edges (idempotent) and return its successors."""
+        if self.is_expanded(node):
+            return self.successors(node)
+        succ = self.sm.successors(*self.belief(node))
+        m = succ.actions.size
+        self.edge_start.raw[node] = len(self.edge_action)
+        self.edge_count.raw[node] = m
+        self.edge_action.extend(succ.actions)
+        self.edge_observation.extend(succ.observations)
+        self.edge_probability.extend(succ.probabilities)
+        self.edge_lower.extend(np.full(m, -np.inf))
+        self.edge_best.extend(np.full(m, -1))
+        self.edge_upper.extend(np.full(m, np.inf))
+        self.edge_upper_stamp.extend(np.full(m, -1, dtype=np.int64))
+        loops = self_loops(*self.belief(node), succ)
+        self.edge_child.extend(np.where(loops, node, -1))
+        self.edge_self.extend(loops)
+        self.reward_start.raw[node] = len(self.rewards)
+        self.rewards.extend(succ.rewards)
+        self._remember(node, succ)
+        return succ
+
+    def _remember(self, node: int, succ: Successors) -> None:
+        if self._cached_floats + succ.size <= SUCCESSOR_CACHE_FLOATS:
+            self._successors[node] = succ
+            self._cached_floats += succ.size
+
+    def successors(self, node: int) -> Successors:
+        """The node's successors (cached within a memory budget, else recomputed)."""
+        succ = self._successors.get(node)
+        if succ is None:
+            succ = self.sm.successors(*self.belief(node))
+        return succ
+
+    def node_rewards(self, node: int) -> np.ndarray:
+        """``R(b, a)`` for every action of an expanded node (a view)."""
+        start = int(self.reward_start.raw[node])
+        return self.rewards.raw[start : start + self.sm.num_actions]
+
+    def edges(self, node: int) -> slice:
+        """Slice of the node's edges in the edge arrays."""
+        start = int(self.edge_start.raw[node])
+        return slice(start, start + int(self.edge_count.raw[node]))
+
+    def edge_table(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """All edges of the expanded ``nodes`` at once: ``(edges, position in nodes)``.
+
+        Examples
+        --------
+        >>> from solver.kernels.solver_model import SolverModel
+        >>> from compiler.ir.testing_models import tiger
+        >>> tree = BeliefTree(SolverModel(tiger()))
+        >>> root = tree.add_belief(*tree.model_beliefs_root())
+        >>> _ = tree.expand(root)
+        >>> edges, owner = tree.edge_table(np.array([root]))
+        >>> edges.tolist(), owner.tolist()
+        ([0, 1, 2, 3, 4, 5], [0, 0, 0, 0, 0, 0])
+        """
+        starts = self.edge_start.raw[nodes]
+        counts = self.edge_count.raw[nodes]
+        offsets = np.cumsum(counts) - counts
+        owner = np.repeat(np.arange(nodes.size), counts)
+        return np.arange(int(counts.sum())) - np.repeat(offsets - starts, counts), owner
+
+    def child(self, node: int, edge: int) -> int:
+        """Node id of the child behind ``edge`` (global edge index), creating it if needed."""
+        child = int(self.edge_child.raw[edge])
+        if child >= 0:
+            return child
+        succ = self.successors(node)
+        idx, vals = succ.child_belief(edge - int(self.edge_start.raw[node]))
+        child = self.add_belief(idx, vals)
+        self.edge_child.raw[edge] = child
+        return child

@@ -1,0 +1,552 @@
+"""Heuristic search in belief space with two bounds: the engine under HSVI and SARSOP.
+
+:class:`BoundSearch` owns the lower bound (an :class:`~solver.bounds.alpha_set.AlphaSet` started from
+the blind policies), the upper bound (a :class:`~solver.bounds.sawtooth.SawtoothBound` started from
+the fast-informed bound) and the :class:`~solver.search.belief_tree.BeliefTree`. It provides the two
+backups at a node (solvers.md §2) and the anytime loop; subclasses decide where trials go
+(:meth:`BoundSearch.trial`).
+
+Backups are incremental: an edge's lower bound is refreshed by scanning only the alpha
+vectors added since the node was last backed up, and its upper bound only the newer
+belief-value pairs. Only one alpha is built per lower-bound backup, for the best action.
+
+Examples
+--------
+>>> from compiler.ir.testing_models import tiger
+>>> search = BoundSearch(tiger())
+>>> search.lower_root() <= 19.3711 <= search.upper_root()
+True
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+
+from compiler.ir.model import Model
+from solver.bounds.alpha_set import AlphaSet
+from solver.bounds.face_grid import FaceGrid
+from solver.bounds.initial import blind_lower_bound, fast_informed_bound
+from solver.bounds.sawtooth import SawtoothBound
+from solver.kernels.jit import COMPILED_FROM
+from solver.kernels.sawtooth import compiled_superfluous
+from solver.kernels.solver_model import SolverModel, Successors
+from solver.kernels.successors import compiled_successors
+from solver.kernels.upper import compiled_upper_backup
+from solver.policy.alpha import AlphaVectorPolicy, BoundsHistory
+from solver.progress import ProgressCallback, ProgressEvent
+from solver.search.belief_tree import BeliefTree
+from solver.search.graph_sweep import sweep_upper
+
+#: An alpha vector is kept only if it raises the node's bound by more than this.
+IMPROVEMENT = 1e-12
+#: Path nodes with this much mass on one state get that corner backed up too.
+CORNER_MASS = 0.5
+#: The upper bound is swept over the explored graph (:mod:`solver.search.graph_sweep`) once this
+#: many backups were done since the last sweep, per backed-up node: a sweep costs a few
+#: vectorised passes over every edge, so it is amortised over a tenth as many backups.
+SWEEP_EVERY_PER_NODE = 0.1
+#: ... and never more often than every this many backups.
+SWEEP_EVERY_MIN = 50
+#: Nodes whose lower bounds are refreshed together while pruning (bounds the dense block).
+REFRESH_CHUNK = 512
+#: Alpha pruning may refresh at most this many nodes per backup done so far. A work budget,
+#: not a share of the clock, so that a run with a given seed is reproducible: which vectors
+#: are pruned, and when, changes the search that follows (a timed budget made RockSample_5_5
+#: need anywhere from 860 to 6,400 backups to come within 1% of its value).
+PRUNING_REFRESHES_PER_BACKUP = 1.0
+
+
+def _grown(size: int, last: int) -> bool:
+    """SARSOP's trigger: a pool is pruned once it exceeds ``max(last + 10, 1.1 last)``."""
+    return size > max(last + 10, 1.1 * last)
+
+
+class Timer:
+    """Wall-clock shares of the solver phases (for ``policy.info``)."""
+
+    def __init__(self) -> None:
+        self.shares: dict[str, float] = {}
+
+    def add(self, phase: str, seconds: float) -> None:
+        """Add ``seconds`` to ``phase``."""
+        self.shares[phase] = self.shares.get(phase, 0.0) + seconds
+
+
+class BoundSearch:
+    """Bounds, belief tree, backups and the anytime loop.
+
+    Parameters
+    ----------
+    model : Model
+    seed : int
+        Seed of the solver's random generator (tie breaking, sampling).
+    progress : callable, optional
+        Receives a :class:`~solver.progress.ProgressEvent` after each trial.
+    face_grid : bool
+        Start from the grid bound of :mod:`solver.bounds.face_grid` too, where the model's beliefs
+        stay on few small faces (it is skipped otherwise).
+    """
+
+    method = "search"
+
+    def __init__(
+        self,
+        model: Model,
+        *,
+        seed: int = 0,
+        progress: ProgressCallback | None = None,
+        face_grid: bool = True,
+    ):
+        started = time.perf_counter()
+        self.model = model
+        self.sm = SolverModel(model)
+        self.rng = np.random.default_rng(seed)
+        self.progress = progress
+        self.timer = Timer()
+        self.gamma = AlphaSet.of_vectors(blind_lower_bound(self.sm))
+        self.fib = fast_informed_bound(self.sm)
+        compiled = self._wants_compiled()
+        self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=compiled)
+        self._upper_kernel = compiled_upper_backup() if compiled else None
+        self.sm.use_compiled(compiled_successors() if compiled else None)
+        self.grid = FaceGrid.build(self.sm, self.fib) if face_grid else None
+        self.tree = BeliefTree(self.sm)
+        self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
+        self.backups = 0
+        self.trials = 0
+        self._pairs_after_prune = 0
+        self._alphas_after_prune = len(self.gamma)
+        self._pruning_refreshes = 0
+        self._backups_at_sweep = 0
+        self._pairs_tried = 0  # pairs with a smaller id were tried by pair pruning already
+        self.history = BoundsHistory()
+        self.timer.add("initial bounds", time.perf_counter() - started)
+        self._clock_start = time.perf_counter()
+        self.backup(self.root)
+
+    def _wants_compiled(self) -> bool:
+        """Use (and load now, before the clock starts) the compiled kernels?
+
+        Loading numba and the cached kernels takes about a second (compiling them, the first
+        time after an install, about 8 s), more than a tiny model needs in total, so models
+        below :data:`COMPILED_FROM` states keep the numpy versions.
+        """
+        if self.sm.num_states < COMPILED_FROM:
+            return False
+        kernels = (compiled_upper_backup, compiled_successors, compiled_superfluous)
+        return all(kernel() is not None for kernel in kernels)
+
+    # -- bounds at nodes ------------------------------------------------------------
+    def lower_root(self) -> float:
+        """Lower bound at the initial belief (refreshed with vectors added since its backup)."""
+        self.refresh_lower(self.root)
+        return float(self.tree.lower.raw[self.root])
+
+    def upper_root(self) -> float:
+        """Upper bound at the initial belief."""
+        return float(self.tree.upper.raw[self.root])
+
+    def refresh_lower(self, node: int) -> None:
+        """Bring the node's lower bound and best alpha up to date with the alpha set."""
+        tree, gamma = self.tree, self.gamma
+        if tree.lower_epoch.raw[node] != gamma.epoch:
+            self._restart_lower(np.array([node]))
+        start = int(tree.lower_stamp.raw[node])
+        if start >= len(gamma):
+            return
+        idx, vals = tree.belief(node)
+        value, best = gamma.best(idx, vals[:, None], start)
+        if value[0] > tree.lower.raw[node]:
+            tree.lower.raw[node] = value[0]
+            tree.best_alpha.raw[node] = best[0]
+
+    def backup_lower(self, node: int) -> None:
+        """Refresh the edges' lower bounds, then add the best action's alpha if it helps."""
+        started = time.perf_counter()
+        tree, gamma, sm = self.tree, self.gamma, self.sm
+        succ = tree.expand(node)
+        self.refresh_lower(node)
+        edges = tree.edges(node)
+        start = int(tree.lower_stamp.raw[node])
+        edge_lower = tree.edge_lower.raw[edges]
+        edge_best = tree.edge_best.raw[edges]
+        value, best = gamma.best(succ.support, succ.joint, start)
+        better = value > edge_lower
+        edge_lower[better] = value[better]
+        edge_best[better] = best[better]
+        tree.lower_stamp.raw[node] = len(gamma)
+        actions = tree.edge_action.raw[edges]
+        q_lower = succ.rewards + sm.discount * np.bincount(
+            actions, edge_lower, minlength=sm.num_actions
+        )
+        action = int(np.argmax(q_lower))
+        if q_lower[action] > tree.lower.raw[node] + IMPROVEMENT:
+            alpha = sm.backup_from_children(
+                action,
+                gamma.vectors_t.view(),
+                actions,
+                tree.edge_observation.raw[edges],
+                edge_best,
+                int(tree.best_alpha.raw[node]),
+            )
+            idx, vals = tree.belief(node)
+            new_value = float(alpha[idx] @ vals)
+            if new_value > tree.lower.raw[node] + IMPROVEMENT:
+                position = gamma.add(alpha, action)
+                tree.lower.raw[node] = new_value
+                tree.best_alpha.raw[node] = position
+        self.timer.add("lower backup", time.perf_counter() - started)
+
+    def backup_upper(self, node: int) -> None:
+        """Lazy upper-bound backup; stores ``(b, U(b))`` when the bound improved.
+
+        Only the greedy action's edges are refreshed with the pairs added since their last
+        refresh, repeated while the greedy action changes (as SARSOP does): the other
+        actions' cached Q-values stay valid upper bounds because pairs only lower them.
+        """
+        started = time.perf_counter()
+        tree = self.tree
+        succ = tree.expand(node)
+        edges = tree.edges(node)
+        stamps = tree.edge_upper_stamp.raw[edges]
+        if stamps.size and stamps[0] < 0:  # first visit: corner and plane terms of every edge
+            first = self.upper.base(succ.support, succ.joint)
+            if self.grid is not None:
+                np.minimum(first, self.grid.evaluate(succ.support, succ.joint), out=first)
+            tree.edge_upper.raw[edges] = first
+            stamps[:] = 0
+        if self._upper_kernel is not None:
+            action, q_upper = self._refresh_compiled(node, succ)
+        else:
+            action, q_upper = self._refresh_python(node, succ)
+        tree.upper_action.raw[node] = action
+        if q_upper[action] < tree.upper.raw[node] - IMPROVEMENT:
+            tree.upper.raw[node] = q_upper[action]
+            idx, vals = tree.belief(node)
+            tree.pair.raw[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
+        self.timer.add("upper backup", time.perf_counter() - started)
+
+    def _refresh_python(self, node: int, succ: Successors) -> tuple[int, np.ndarray]:
+        """Refresh the greedy action's edges until it stays greedy; ``(action, Q_U)``."""
+        tree = self.tree
+        edges = tree.edges(node)
+        actions = tree.edge_action.raw[edges]
+        edge_upper = tree.edge_upper.raw[edges]
+        stamps = tree.edge_upper_stamp.raw[edges]
+        q_upper = self.upper_q_values(node)
+        while True:
+            action = int(np.argmax(q_upper))
+            mine = actions == action
+            if not mine.any():
+                break
+            since = int(stamps[mine][0])
+            if since == self.upper.next_id:
+                break
+            values, stamp = self.upper.evaluate(
+                succ.support, succ.joint[:, mine], since, edge_upper[mine]
+            )
+            edge_upper[mine] = values
+            stamps[mine] = stamp
+            q_upper = self.upper_q_values(node)
+        return action, q_upper
+
+    def _refresh_compiled(self, node: int, succ: Successors) -> tuple[int, np.ndarray]:
+        """:meth:`_refresh_python` in one call of :mod:`solver.kernels.upper`."""
+        tree, upper = self.tree, self.upper
+        edges = tree.edges(node)
+        q_upper = np.empty(self.sm.num_actions)
+        action, examined = self._upper_kernel(
+            tree.edge_action.raw[edges],
+            tree.edge_upper.raw[edges],
+            tree.edge_upper_stamp.raw[edges],
+            tree.edge_self.raw[edges],
+            tree.edge_probability.raw[edges],
+            tree.node_rewards(node),
+            float(tree.upper.raw[node]),
+            self.sm.discount,
+            succ.joint,
+            succ.support,
+            upper.corners,
+            upper.position_scratch,
+            upper.ptr.view(),
+            upper.indices.view(),
+            upper.data.view(),
+            upper.gain.view(),
+            upper.ids.view(),
+            upper.bucket_head,
+            upper.bucket_next.view(),
+            upper.next_id,
+            q_upper,
+        )
+        upper.entries_scanned += examined
+        return int(action), q_upper
+
+    def upper_q_values(self, node: int) -> np.ndarray:
+        """``Q_U(b, a)`` of every action from the cached edges, loops back to ``b`` solved.
+
+        With ``c_a`` the reward plus the discounted bounds of the edges that leave ``b`` and
+        ``p_a`` the probability of coming back, ``V*(b) <= u = max_a c_a / (1 - discount
+        p_a)`` (the fixed point of ``u = max_a c_a + discount p_a u``), so the edges that come
+        back are bounded by ``min(u, U(b))`` instead of needing one backup per turn around
+        the loop: with ``p = 0.8`` and discount 0.9 the plain backup shrinks the loop's gap by
+        only 28% per visit.
+        """
+        tree, sm = self.tree, self.sm
+        edges = tree.edges(node)
+        actions = tree.edge_action.raw[edges]
+        edge_upper = tree.edge_upper.raw[edges]
+        loops = tree.edge_self.raw[edges]
+        rewards = tree.node_rewards(node)
+        if not loops.any():
+            return rewards + sm.discount * np.bincount(
+                actions, edge_upper, minlength=sm.num_actions
+            )
+        leaving = ~loops
+        onward = rewards + sm.discount * np.bincount(
+            actions[leaving], edge_upper[leaving], minlength=sm.num_actions
+        )
+        probability = tree.edge_probability.raw[edges][loops]
+        back = np.bincount(actions[loops], probability, minlength=sm.num_actions)
+        fixed_point = float((onward / (1.0 - sm.discount * back)).max())
+        here = min(
+            fixed_point, float(tree.upper.raw[node]), (edge_upper[loops] / probability).min()
+        )
+        return onward + sm.discount * back * here
+
+    def backup(self, node: int) -> None:
+        """Both backups at ``node`` (expanding it on first visit)."""
+        if not self.tree.is_expanded(node):
+            started = time.perf_counter()
+            self.tree.expand(node)
+            self.timer.add("expansion", time.perf_counter() - started)
+        self.backup_lower(node)
+        self.backup_upper(node)
+        self.tree.visits.raw[node] += 1
+        self.backups += 1
+
+    def back_up_path(self, path: list[int]) -> None:
+        """Back up a trial's path deepest first, then the corners it came close to.
+
+        A corner belief ``e_s`` backed up gives the pair ``(e_s, U(e_s))``, which lowers the
+        sawtooth of every belief with mass on ``s`` as a better corner value would. The
+        fast-informed corners are loose where observations are noisy, and trials that reach
+        peaked beliefs never reach the exact corner, so the corners of path nodes with at
+        least :data:`CORNER_MASS` on one state are backed up too.
+        """
+        for visited in reversed(path):
+            self.backup(visited)
+        corners = set()
+        for visited in path:
+            idx, vals = self.tree.belief(visited)
+            k = int(np.argmax(vals))
+            if vals[k] >= CORNER_MASS and vals.size > 1:
+                corners.add(int(idx[k]))
+        for state in sorted(corners):
+            corner = self.tree.add_belief(np.array([state], dtype=np.int64), np.ones(1))
+            self.backup(corner)
+
+    # -- edge quantities used by trials -----------------------------------------------
+    def action_edges(self, node: int, action: int) -> np.ndarray:
+        """Global indices of the node's edges under ``action``."""
+        edges = self.tree.edges(node)
+        mine = np.flatnonzero(self.tree.edge_action.raw[edges] == action)
+        return mine + edges.start
+
+    # -- the anytime loop -----------------------------------------------------------
+    def trial(self) -> None:  # pragma: no cover - abstract
+        """One exploration from the root; backs up what it visits."""
+        raise NotImplementedError
+
+    def live_nodes(self) -> np.ndarray:
+        """Nodes whose best alpha vectors pruning must keep: every backed-up node."""
+        return np.flatnonzero(self.tree.visits.view() > 0)
+
+    def maintain(self) -> None:
+        """Sweep the upper bound now and then; prune the pair and alpha pools when they grew."""
+        started = time.perf_counter()
+        nodes = int(np.count_nonzero(self.tree.visits.view()))
+        due = max(SWEEP_EVERY_MIN, SWEEP_EVERY_PER_NODE * nodes)
+        if self.backups - self._backups_at_sweep >= due:
+            self.sweep()
+        self.timer.add("graph sweep", time.perf_counter() - started)
+        started = time.perf_counter()
+        if _grown(len(self.upper), self._pairs_after_prune):
+            self.prune_pairs()
+            self._pairs_after_prune = len(self.upper)
+        self.timer.add("pair pruning", time.perf_counter() - started)
+        started = time.perf_counter()
+        within_budget = self._pruning_refreshes <= PRUNING_REFRESHES_PER_BACKUP * self.backups
+        if within_budget and _grown(len(self.gamma), self._alphas_after_prune):
+            self.prune_alphas()
+            self._alphas_after_prune = len(self.gamma)
+        self.timer.add("alpha pruning", time.perf_counter() - started)
+
+    def sweep(self) -> int:
+        """Sweep the upper bound over the explored graph; store pairs where it fell.
+
+        Returns the number of nodes whose bound fell.
+        """
+        tree = self.tree
+        improved = sweep_upper(tree, self.sm.discount)
+        for node in improved.tolist():
+            idx, vals = tree.belief(node)
+            value = float(tree.upper.raw[node])
+            tree.pair.raw[node] = self.upper.add(idx, vals, value, owner=node)
+        self._backups_at_sweep = self.backups
+        return improved.size
+
+    def prune_pairs(self) -> int:
+        """Drop pairs superseded at their node, then those the others already bound as tightly."""
+        owners = self.upper.owner.view()
+        newest = self.tree.pair.raw[owners] == self.upper.ids.view()
+        keep = self.upper.superfluous(newest | (owners < 0), since=self._pairs_tried)
+        self._pairs_tried = self.upper.next_id
+        return self.upper.keep(keep)
+
+    def witness_edges(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Edges of the expanded ``nodes`` whose children count as witnesses.
+
+        Returns ``(edges, owner, mask)``: every edge of the nodes, the position in ``nodes``
+        of the node owning it, and which of them count (here all of them).
+        """
+        edges, owner = self.tree.edge_table(nodes)
+        return edges, owner, np.ones(edges.size, dtype=bool)
+
+    def _restart_lower(self, nodes: np.ndarray) -> None:
+        """Forget the lower bounds cached at ``nodes`` and their edges (pruning moved vectors)."""
+        tree = self.tree
+        tree.lower_epoch.raw[nodes] = self.gamma.epoch
+        tree.lower_stamp.raw[nodes] = 0
+        tree.lower.raw[nodes] = -np.inf
+        tree.best_alpha.raw[nodes] = -1
+        expanded = nodes[tree.edge_start.raw[nodes] >= 0]
+        tree.edge_lower.raw[tree.edge_table(expanded)[0]] = -np.inf
+
+    def refresh_lower_many(self, nodes: np.ndarray) -> None:
+        """:meth:`refresh_lower` of many nodes, as a few sparse-times-dense products."""
+        tree, gamma = self.tree, self.gamma
+        self._restart_lower(nodes[tree.lower_epoch.raw[nodes] != gamma.epoch])
+        todo = nodes[tree.lower_stamp.raw[nodes] < len(gamma)]
+        for chunk in np.array_split(todo, max(1, -(-todo.size // REFRESH_CHUNK))):
+            if chunk.size == 0:
+                continue
+            starts, ends = tree.ptr.raw[chunk], tree.ptr.raw[chunk + 1]
+            lengths = ends - starts
+            entries = np.arange(int(lengths.sum())) - np.repeat(
+                np.cumsum(lengths) - lengths - starts, lengths
+            )
+            states, column = np.unique(tree.indices.raw[entries], return_inverse=True)
+            beliefs = sp.csr_matrix(
+                (tree.values.raw[entries], column, np.concatenate([[0], np.cumsum(lengths)])),
+                shape=(chunk.size, states.size),
+            )
+            scores = beliefs @ gamma.vectors_t.rows(states)
+            best = np.argmax(scores, axis=1)
+            value = scores[np.arange(chunk.size), best]
+            better = value > tree.lower.raw[chunk]
+            tree.lower.raw[chunk[better]] = value[better]
+            tree.best_alpha.raw[chunk[better]] = best[better]
+
+    def prune_alphas(self) -> int:
+        """Keep only alpha vectors that are the best at a live node or at a valid child of one.
+
+        The children count because a backup builds its vector from the children's best
+        vectors (SARSOP's witnesses are its child nodes too); a child's cached best is used
+        only when it is current (its lower bound was computed in this pruning epoch).
+        """
+        tree = self.tree
+        live = self.live_nodes()
+        self._pruning_refreshes += live.size
+        self.refresh_lower_many(live)
+        keep = np.zeros(len(self.gamma), dtype=bool)
+        edges, _, valid = self.witness_edges(live[tree.edge_start.raw[live] >= 0])
+        current = valid & np.isfinite(tree.edge_lower.raw[edges])
+        keep[tree.edge_best.raw[edges][current]] = True
+        best = tree.best_alpha.raw[live]
+        keep[best[best >= 0]] = True
+        return self.gamma.keep(keep)
+
+    def elapsed(self) -> float:
+        """Seconds since the search started (after the initial bounds)."""
+        return time.perf_counter() - self._clock_start
+
+    def record(self, *, report: bool = True) -> None:
+        """Append the root bounds to the history and (unless ``report`` is False) report them."""
+        seconds = self.elapsed()
+        self.history.record(seconds, self.lower_root(), self.upper_root())
+        if report and self.progress is not None:
+            self.progress(
+                ProgressEvent(
+                    seconds,
+                    self.lower_root(),
+                    self.upper_root(),
+                    alphas=len(self.gamma),
+                    beliefs=len(self.tree),
+                    trials=self.trials,
+                    backups=self.backups,
+                )
+            )
+
+    def run(self, *, timeout: float, target_gap: float) -> AlphaVectorPolicy:
+        """Run trials until the root gap is below ``target_gap`` or ``timeout`` seconds pass.
+
+        Ctrl-C (KeyboardInterrupt) stops the run and returns the best policy so far.
+        """
+        self.deadline = self._clock_start + timeout
+        self.record()
+        interrupted = False
+        try:
+            while (
+                self.upper_root() - self.lower_root() > target_gap
+                and time.perf_counter() < self.deadline
+            ):
+                self.trial()
+                self.trials += 1
+                self.maintain()
+                self.record()
+        except KeyboardInterrupt:
+            interrupted = True
+            self.record(report=False)
+        return self.policy(interrupted=interrupted)
+
+    def out_of_time(self) -> bool:
+        """True once the deadline of :meth:`run` has passed."""
+        return time.perf_counter() >= getattr(self, "deadline", float("inf"))
+
+    def stats(self) -> dict[str, Any]:
+        """JSON-ready statistics of the run."""
+        total = max(self.elapsed(), 1e-12)
+        nnz = np.diff(self.tree.ptr.view())
+        return {
+            "backups": self.backups,
+            "trials": self.trials,
+            "alphas": len(self.gamma),
+            "pairs": len(self.upper),
+            "beliefs": len(self.tree),
+            "seconds": total,
+            "backups_per_second": self.backups / total,
+            "mean_belief_nnz": float(nnz.mean()) if nnz.size else 0.0,
+            "alpha_entries_scanned_per_backup": self.gamma.entries_scanned / max(self.backups, 1),
+            "pair_entries_scanned_per_backup": self.upper.entries_scanned / max(self.backups, 1),
+            "time_shares": {k: v / total for k, v in sorted(self.timer.shares.items())},
+            "face_grid": None if self.grid is None else self.grid.summary(),
+        }
+
+    def policy(self, *, interrupted: bool = False) -> AlphaVectorPolicy:
+        """The current lower bound as a policy, with bounds, history and statistics."""
+        info = self.stats()
+        info["interrupted"] = interrupted
+        vectors, actions = self.gamma.policy_arrays()
+        return AlphaVectorPolicy(
+            vectors=vectors,
+            actions=actions,
+            lower=self.lower_root(),
+            upper=self.upper_root(),
+            history=self.history,
+            method=self.method,
+            info=info,
+        )

@@ -1,0 +1,199 @@
+"""SARSOP: successive approximations of the reachable space under optimal policies.
+
+Kurniawati, Hsu & Lee (2008), as implemented in AdaCompNUS/sarsop (solvers.md §1):
+
+- trials target ``L_t = L(b0)``, ``U_t = L(b0) + epsilon`` with ``epsilon = 0.5 (U - L)`` at
+  the root and propagate the targets down through the Bellman sum;
+- *selective deep sampling*: a trial goes past the usual HSVI stopping point while the
+  predicted value of the chosen child (from :class:`ValueBins`, a coarse learnt estimate of
+  the optimal value over (initial upper bound, entropy)) says the target is still reachable;
+- *pruning*: only nodes reachable under actions whose upper Q-value is not below the node's
+  lower bound keep their alpha vectors alive (:meth:`SARSOP.live_nodes`), and pairs superseded
+  at the same belief are dropped.
+
+Examples
+--------
+>>> from compiler.ir.testing_models import tiger
+>>> policy = SARSOP(tiger()).run(timeout=10.0, target_gap=1e-3)
+>>> abs(policy.lower - 19.3711) < 0.01 and policy.upper - policy.lower <= 1e-3
+True
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from solver.search.hsvi import HSVI, MAX_DEPTH
+
+
+class ValueBins:
+    """SARSOP's bins: mean lower bound of the nodes in cells of (first upper bound, entropy).
+
+    Two grids (5x5 and 10x10) are kept; a prediction comes from the grid whose past
+    predictions had the smaller squared error.
+
+    Parameters
+    ----------
+    value_range : (float, float)
+        Range of upper-bound values to grid.
+    max_entropy : float
+        ``log |S|``.
+
+    Examples
+    --------
+    >>> bins = ValueBins((0.0, 10.0), np.log(4))
+    >>> bins.update(0, first_upper=5.0, entropy=0.3, lower=2.0)
+    >>> bins.predict(5.1, 0.31)
+    2.0
+    """
+
+    SIZES = (5, 10)
+
+    def __init__(self, value_range: tuple[float, float], max_entropy: float):
+        self.low, high = value_range
+        self.span = max(high - self.low, 1e-12)
+        self.max_entropy = max(max_entropy, 1e-12)
+        self.sums = [np.zeros((n, n)) for n in self.SIZES]
+        self.counts = [np.zeros((n, n), dtype=np.int64) for n in self.SIZES]
+        self.errors = np.zeros(len(self.SIZES))
+        self._members: dict[int, tuple[list[tuple[int, int]], float]] = {}
+
+    def _cells(self, first_upper: float, entropy: float) -> list[tuple[int, int]]:
+        u = min(max((first_upper - self.low) / self.span, 0.0), 1.0)
+        h = min(max(entropy / self.max_entropy, 0.0), 1.0)
+        return [(min(int(u * n), n - 1), min(int(h * n), n - 1)) for n in self.SIZES]
+
+    def predict(self, first_upper: float, entropy: float) -> float | None:
+        """Estimated value of a belief with these features (None when its cells are empty)."""
+        grid = int(np.argmin(self.errors))
+        for g in (grid, 1 - grid):
+            i, j = self._cells(first_upper, entropy)[g]
+            if self.counts[g][i, j]:
+                return float(self.sums[g][i, j] / self.counts[g][i, j])
+        return None
+
+    def update(self, node: int, *, first_upper: float, entropy: float, lower: float) -> None:
+        """Record the node's latest lower bound (its cells are fixed at the first call)."""
+        cells, previous = self._members.get(node, (None, None))
+        if cells is None:
+            cells = self._cells(first_upper, entropy)
+        for g, (i, j) in enumerate(cells):
+            if self.counts[g][i, j]:
+                self.errors[g] += (self.sums[g][i, j] / self.counts[g][i, j] - lower) ** 2
+            if previous is None:
+                self.counts[g][i, j] += 1
+                self.sums[g][i, j] += lower
+            else:
+                self.sums[g][i, j] += lower - previous
+        self._members[node] = (cells, lower)
+
+
+def entropy(vals: np.ndarray) -> float:
+    """Shannon entropy (nats) of a probability vector's non-zero entries.
+
+    Examples
+    --------
+    >>> round(entropy(np.array([0.5, 0.5])), 4)
+    0.6931
+    """
+    return float(-(vals * np.log(vals)).sum())
+
+
+class SARSOP(HSVI):
+    """HSVI's search with SARSOP's targets, selective deep sampling and reachability pruning."""
+
+    method = "sarsop"
+    improvement_factor = 0.5
+
+    def __init__(self, *args, **kwargs):  # noqa: ANN002, ANN003
+        super().__init__(*args, **kwargs)
+        low = float(self.gamma.vectors_t.view().min())
+        self.bins = ValueBins((low, float(self.upper.corners.max())), np.log(self.sm.num_states))
+        self._first_upper: dict[int, float] = {}
+
+    def _features(self, node: int, upper_guess: float) -> tuple[float, float]:
+        first = self._first_upper.setdefault(node, upper_guess)
+        return first, entropy(self.tree.belief(node)[1])
+
+    def _record_bins(self, node: int) -> None:
+        tree = self.tree
+        first, h = self._features(node, float(tree.upper.raw[node]))
+        self.bins.update(node, first_upper=first, entropy=h, lower=float(tree.lower.raw[node]))
+
+    def trial(self) -> None:
+        """One SARSOP trial from the root with propagated targets."""
+        tree = self.tree
+        gamma = self.sm.discount
+        lower0, upper0 = self.lower_root(), self.upper_root()
+        epsilon = self.improvement_factor * (upper0 - lower0)
+        target_low, target_high = lower0, lower0 + epsilon
+        node, path, width = self.root, [self.root], epsilon
+        for depth in range(MAX_DEPTH):
+            if depth:
+                self.backup(node)
+                self._record_bins(node)
+            low, high = float(tree.lower.raw[node]), float(tree.upper.raw[node])
+            if high - low <= 0.5 * width or self.out_of_time():
+                break
+            action = int(tree.upper_action.raw[node])
+            edge = self.select_edge(node, action, width / gamma)
+            if edge < 0:
+                break
+            edges = self.action_edges(node, action)
+            probability = float(tree.edge_probability.raw[edge])
+            child_low = float(tree.edge_lower.raw[edge])
+            child_high = float(tree.edge_upper.raw[edge])
+            others_low = float(tree.edge_lower.raw[edges].sum()) - child_low
+            others_high = float(tree.edge_upper.raw[edges].sum()) - child_high
+            reward = float(tree.node_rewards(node)[action])
+            child = tree.child(node, edge)
+            first, h = self._features(child, child_high / probability)
+            guess = self.bins.predict(first, h)
+            predicted = child_high if guess is None else probability * guess
+            predicted = min(max(predicted, child_low), child_high)
+            q_high = reward + gamma * (others_high + child_high)
+            if reward + gamma * (others_low + predicted) > target_low:
+                pass  # the prediction says the target is still reachable: go deeper
+            elif high - low <= width or q_high <= max(target_high, low + width):
+                break
+            target_low = ((target_low - reward) / gamma - others_low) / probability
+            target_high = ((target_high - reward) / gamma - others_high) / probability
+            width /= gamma
+            node = child
+            path.append(node)
+        self.back_up_path(path)
+
+    def witness_edges(self, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Edges under actions that may be optimal, ``Q_U(b, a) >= L(b)``, for many nodes.
+
+        ``Q_U`` is the plain backup of the cached edge bounds (loops not closed): a looser
+        bound that keeps at least the edges :meth:`BoundSearch.upper_q_values` would keep.
+        """
+        tree, sm = self.tree, self.sm
+        edges, owner = tree.edge_table(nodes)
+        actions = tree.edge_action.raw[edges]
+        key = owner * sm.num_actions + actions
+        rewards = tree.rewards.raw[
+            tree.reward_start.raw[nodes][:, None] + np.arange(sm.num_actions)
+        ].ravel()
+        q_upper = rewards + sm.discount * np.bincount(
+            key, tree.edge_upper.raw[edges], minlength=rewards.size
+        )
+        return edges, owner, q_upper[key] >= tree.lower.raw[nodes][owner]
+
+    def live_nodes(self) -> np.ndarray:
+        """Backed-up nodes reachable through actions with ``Q_U(b, a) >= L(b)``."""
+        tree = self.tree
+        seen = np.zeros(len(tree), dtype=bool)
+        seen[self.root] = True
+        frontier = np.array([self.root], dtype=np.int64)
+        while frontier.size:
+            frontier = frontier[
+                (tree.edge_start.raw[frontier] >= 0) & (tree.visits.raw[frontier] > 0)
+            ]
+            edges, _, valid = self.witness_edges(frontier)
+            children = tree.edge_child.raw[edges][valid]
+            children = np.unique(children[children >= 0])
+            frontier = children[~seen[children]]
+            seen[frontier] = True
+        return np.flatnonzero(seen & (tree.visits.view() > 0))
