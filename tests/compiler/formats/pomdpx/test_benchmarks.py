@@ -1,0 +1,101 @@
+"""The benchmark ``.pomdpx`` files read, agree with their ``.pomdp`` twins, and every benchmark
+goes ``.pomdp``/``.pomdpx`` -> Model -> POMDPX -> Model unchanged (our output checked against
+SARSOP's XSD)."""
+
+import os
+import warnings
+
+import numpy as np
+import pytest
+
+from compiler.errors import ValidationError
+from compiler.formats.cassandra import file as cassandra
+from compiler.formats.pomdpx import file as pomdpx
+from tests.compiler.formats.cassandra.test_benchmarks import listed_sizes
+from tests.compiler.formats.pomdpx.test_roundtrip import schema
+from tests.conftest import BENCHMARK_MODELS, needs_shared, shared_models
+
+HUGE = "RockSample_11_11.pomdpx"
+PX_FILES = [p for p in shared_models("*.pomdpx") if p.name != HUGE]
+#: state variables SARSOP's examples declare fullyObs (MOMDPs)
+OBSERVED = {"TagAvoid.pomdpx": ["robot"], "RockSample_7_8.pomdpx": ["robot"]}
+#: twins whose flat orders correspond (the others are MOMDP re-encodings of the model)
+TWINS = ["Tiger", "Hallway", "Hallway2"]
+#: the writer refuses these (SARSOP would too): discount 1.0, a state without transitions
+REFUSED = {"bridge-repair.POMDP", "concert.POMDP", "mini-hall2.pomdp"}
+#: xmlschema needs seconds per MB: the schema is checked on outputs below this size
+SCHEMA_BYTES = 400_000
+#: flat joint models of 10^4 states write one Entry per non-zero; re-reading takes ~10 s
+SLOW = {"RockSample_7_8.pomdp"}
+ALL = sorted(shared_models("*.pomdp") + shared_models("*.POMDP") + PX_FILES)
+
+
+def quietly(reader, path):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model = reader(path)
+    return model, [str(w.message) for w in caught]
+
+
+@needs_shared
+@pytest.mark.parametrize("path", PX_FILES, ids=[p.name for p in PX_FILES])
+def test_benchmark_pomdpx_reads_with_listed_sizes(path):
+    model, messages = quietly(pomdpx.read, path)
+    n_s, n_a, n_z, discount = listed_sizes()[path.name]
+    assert (model.num_states, model.num_actions, model.num_observations) == (n_s, n_a, n_z)
+    assert model.discount == discount and messages == []
+    assert model.observed_variables == OBSERVED.get(path.name, [])
+    for matrix in model.T + model.O:
+        assert np.allclose(np.asarray(matrix.sum(axis=1)).ravel(), 1.0, atol=1e-5)
+    assert model.b0.sum() == pytest.approx(1.0, abs=1e-9)
+
+
+@needs_shared
+@pytest.mark.parametrize("name", TWINS)
+def test_pomdpx_twin_agrees_with_the_pomdp_file(name):
+    flat, _ = quietly(cassandra.read, BENCHMARK_MODELS / f"{name}.pomdp")
+    factored, _ = quietly(pomdpx.read, BENCHMARK_MODELS / f"{name}.pomdpx")
+    assert factored.states.names() == flat.states.names()
+    assert factored.actions.names() == flat.actions.names()
+    assert factored.observations.names() == flat.observations.names()
+    for mine, theirs in zip(factored.T + factored.O, flat.T + flat.O, strict=True):
+        assert (mine != theirs).nnz == 0
+    assert np.array_equal(factored.R, flat.R) and np.array_equal(factored.b0, flat.b0)
+
+
+@needs_shared
+@pytest.mark.parametrize("path", ALL, ids=[p.name for p in ALL])
+def test_benchmark_round_trips_through_pomdpx(path, tmp_path):
+    if path.name in SLOW:
+        pytest.skip("a 12,545-state flat joint model takes ~10 s to re-read; run by hand")
+    reader = pomdpx.read if path.suffix == ".pomdpx" else cassandra.read
+    model, _ = quietly(reader, path)
+    out = tmp_path / "m.pomdpx"
+    if path.name in REFUSED:
+        with pytest.raises(ValidationError):
+            pomdpx.write(model, out)
+        return
+    pomdpx.write(model, out)
+    assert out.read_bytes().startswith(b"<?xml")
+    if out.stat().st_size < SCHEMA_BYTES:
+        schema().validate(str(out))
+    again, messages = quietly(pomdpx.read, out)
+    assert messages == []
+    assert again.allclose(model)
+    assert (again.states, again.actions, again.observations) == (
+        model.states,
+        model.actions,
+        model.observations,
+    )
+
+
+@needs_shared
+@pytest.mark.skipif(
+    not os.environ.get("POMDPC_SLOW_TESTS"),
+    reason="RockSample_11_11.pomdpx (249,856 states) takes ~25 s and 1.9 GB to read "
+    "(SARSOP: 36 s, 1.8 GB); set POMDPC_SLOW_TESTS=1 to run it",
+)
+def test_huge_rocksample_reads():
+    model, messages = quietly(pomdpx.read, BENCHMARK_MODELS / HUGE)
+    assert model.num_states == 249856 and model.observed_variables == ["robot"]
+    assert messages == []
