@@ -197,7 +197,7 @@ def run_info(args: argparse.Namespace) -> int:
 
 def run_validate(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc validate``."""
-    from compiler.ir import validate
+    from compiler.ir import check
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", PomdpcWarning)
@@ -206,11 +206,11 @@ def run_validate(args: argparse.Namespace) -> int:
         message = warning.message
         print(message.format() if isinstance(message, PomdpcWarning) else f"warning: {message}")
     foreign = Path(args.model).suffix.lower() in FOREIGN_SUFFIXES
-    atol = validate.CASSANDRA_ATOL if foreign else validate.DEFAULT_ATOL
-    diagnostics = validate.check_model(model, atol)
+    atol = check.CASSANDRA_ATOL if foreign else check.DEFAULT_ATOL
+    diagnostics = check.check_model(model, atol)
     if diagnostics:
-        print(validate.format_diagnostics(diagnostics, args.model))
-    errors = validate.errors(diagnostics)
+        print(check.format_diagnostics(diagnostics, args.model))
+    errors = check.errors(diagnostics)
     warning_count = len(diagnostics) - len(errors) + len(caught)
     print(f"{args.model}: {len(errors)} error(s), {warning_count} warning(s)")
     return EXIT_MODEL_ERRORS if errors else 0

@@ -36,7 +36,7 @@ from typing import Any
 
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, PatternError
-from compiler.ir.validate import DEFAULT_ATOL, check_model, errors, format_diagnostics
+from compiler.ir.check import DEFAULT_ATOL, check_model, errors, format_diagnostics
 
 __all__ = ["assert_entry", "assert_stochastic", "assert_valid", "entry_value"]
 
@@ -49,13 +49,13 @@ ENTRY_FORMS = {
 
 
 def assert_valid(model: Model, atol: float = DEFAULT_ATOL) -> None:
-    """Fail unless :func:`compiler.ir.validate.check_model` finds no error.
+    """Fail unless :func:`compiler.ir.check.check_model` finds no error.
 
     Parameters
     ----------
     model : Model
     atol : float
-        Row-sum tolerance (see :mod:`compiler.ir.validate`).
+        Row-sum tolerance (see :mod:`compiler.ir.check`).
 
     Raises
     ------

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from compiler.errors import ScenarioError
 from compiler.ir.space import FactoredSpace, Variable
-from compiler.ir.validate import check_model, errors
+from compiler.ir.check import check_model, errors
 from compiler.lower.build import Op
 from compiler.scenario.document import compile_file, compile_text, load_scenario, scenario_from_node
 from compiler.scenario.ops import parse_pattern

@@ -4,7 +4,7 @@ import importlib.util
 
 import yaml
 
-from compiler.ir.validate import check_model, errors
+from compiler.ir.check import check_model, errors
 from compiler.scenario.document import compile_text
 from tests.conftest import PROJECT
 

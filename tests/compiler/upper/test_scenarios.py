@@ -7,7 +7,7 @@ import pytest
 
 from compiler.cli import main
 from compiler.errors import ScenarioError
-from compiler.ir.validate import check_model
+from compiler.ir.check import check_model
 from compiler.lower.build import trace_entry
 from compiler.scenario.document import compile_file, compile_text
 

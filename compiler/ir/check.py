@@ -399,6 +399,49 @@ def _names(name_of, indices: np.ndarray, limit: int) -> str:  # noqa: ANN001
     return shown + (f" and {indices.size - limit} more" if indices.size > limit else "")
 
 
+def unrevealed_observed(model: Model) -> tuple[str, int, int, int, int] | None:
+    """A variable marked ``observed`` that some observation does not reveal, or None.
+
+    A fully observed variable must be known after every step: each observation an action
+    emits must come from end states that agree on the variable's value. Returns
+    ``(variable, action, observation, state_a, state_b)`` for the first violation, the two
+    end states emitting that observation with different values.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.ir.space import FactoredSpace, Variable
+    >>> S = FactoredSpace([Variable("door", ("open", "shut"), observed=True)])
+    >>> A = FactoredSpace.flat(["go"], "action"); Z = FactoredSpace.flat(["beep"], "obs")
+    >>> from compiler.ir.model import Model
+    >>> m = Model(S, A, Z, [np.eye(2)], [np.ones((2, 1))], np.zeros((2, 1)), [1.0, 0], 0.9)
+    >>> unrevealed_observed(m)
+    ('door', 0, 0, 0, 1)
+    """
+    for position, variable in enumerate(model.states.variables):
+        if not variable.observed:
+            continue
+        stride, size = int(model.states.strides[position]), int(model.states.sizes[position])
+        for action, matrix in enumerate(model.O):
+            coo = matrix.tocoo()
+            if coo.nnz == 0:
+                continue
+            digits = (coo.row // stride) % size
+            low = np.full(matrix.shape[1], size, dtype=np.int64)
+            high = np.full(matrix.shape[1], -1, dtype=np.int64)
+            np.minimum.at(low, coo.col, digits)
+            np.maximum.at(high, coo.col, digits)
+            mixed = np.flatnonzero((high >= 0) & (low != high))
+            if mixed.size:
+                obs = int(mixed[0])
+                emitting = coo.row[coo.col == obs]
+                emitting_digits = (emitting // stride) % size
+                first = int(emitting[emitting_digits == low[obs]][0])
+                second = int(emitting[emitting_digits == high[obs]][0])
+                return variable.name, action, obs, first, second
+    return None
+
+
 def format_diagnostics(
     diagnostics: Iterable[Diagnostic], default_location: str | None = None
 ) -> str:

@@ -1,4 +1,4 @@
-"""compiler.ir.validate: every check fires on a model broken in exactly that way."""
+"""compiler.ir.check: every check fires on a model broken in exactly that way."""
 
 import numpy as np
 import pytest
@@ -7,7 +7,7 @@ import scipy.sparse as sp
 from compiler.errors import Location, ValidationError
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
-from compiler.ir.validate import (
+from compiler.ir.check import (
     CASSANDRA_ATOL,
     check_model,
     format_diagnostics,
