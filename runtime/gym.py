@@ -10,15 +10,17 @@ next state from ``T[a][s]``, the observation from ``O[a][s']`` and pays ``R(s, a
 * ``info`` carries the true state (``"state"``, its index, and ``"state_name"``); the
   policy must not look at it, the tests and the runtime's monitors may;
 * ``terminated`` is True on entering a state that is absorbing under every action with zero
-  reward (what SARSOP treats as terminal); ``truncated`` only through ``max_episode_steps``.
+  reward (what SARSOP treats as terminal); ``truncated`` only through a time limit.
 
-Registration: in an environment where pomdpc is installed (``pip install .`` or
-``pip install -e .``), ``gymnasium.make("pomdpc/Model-v0", model="tiger.pomdp")`` works after
-``import gymnasium`` alone: the start-up hook :mod:`pomdpc_gym_hook` registers the id as soon
-as Gymnasium's registry is imported, on Gymnasium 1.x (which no longer loads ``gymnasium.envs``
-entry points) as on 0.26-0.29 (which also call that hook's ``register`` as their entry point).
-Importing this module registers the id too, so ``"runtime.gym:pomdpc/Model-v0"`` works even
-from a source tree that is not installed.
+Registration follows Gymnasium 1.x's convention: importing this module registers the id, so
+``gymnasium.make("runtime.gym:pomdpc/Model-v0", model=PATH)`` (Gymnasium imports the module
+before the colon) works in a fresh interpreter, and so does ``import runtime.gym`` followed by
+``gymnasium.register_envs(runtime.gym)`` (a no-op that keeps linters from dropping the import)
+and ``gymnasium.make("pomdpc/Model-v0", ...)``. Nothing of pomdpc runs when only Gymnasium is
+imported. The registered entry point is :func:`make_env`, which wraps the env in
+``TimeLimit`` at the horizon :func:`solver.simulation.simulate` uses for the model's discount;
+the horizon depends on the model, known only at ``make`` time, so the registered spec itself
+carries no ``max_episode_steps`` while the made env's ``env.spec`` does.
 
 Examples
 --------
@@ -44,15 +46,18 @@ import os
 from typing import Any, SupportsFloat
 
 import gymnasium
-import gymnasium.envs.registration
 import numpy as np
+import scipy.sparse as sp
 from gymnasium import spaces
+from gymnasium.wrappers import TimeLimit
 
-import pomdpc_gym_hook
+from compiler.io import load_model
 from compiler.ir.model import Model
-from pomdpc_gym_hook import ENTRY_POINT, ENV_ID
+from solver.simulation import default_horizon
 
-__all__ = ["ENTRY_POINT", "ENV_ID", "PomdpEnv", "register_envs"]
+__all__ = ["ENTRY_POINT", "ENV_ID", "PomdpEnv", "make_env"]
+
+ENV_ID = "pomdpc/Model-v0"
 
 
 def _absorbing_zero_reward(model: Model) -> np.ndarray:
@@ -65,6 +70,9 @@ def _absorbing_zero_reward(model: Model) -> np.ndarray:
 
 class PomdpEnv(gymnasium.Env[np.int64, np.int64]):
     """A Gymnasium environment that simulates a POMDP :class:`Model`.
+
+    Episodes end only on entering an absorbing zero-reward state; :func:`make_env` (what
+    ``gymnasium.make`` calls) adds the time limit.
 
     Parameters
     ----------
@@ -79,8 +87,6 @@ class PomdpEnv(gymnasium.Env[np.int64, np.int64]):
 
     def __init__(self, model: Model | str | os.PathLike[str], render_mode: str | None = None):
         if not isinstance(model, Model):
-            from compiler.io import load_model
-
             model = load_model(model)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode must be one of {self.metadata['render_modes']}")
@@ -99,7 +105,7 @@ class PomdpEnv(gymnasium.Env[np.int64, np.int64]):
         u = self.np_random.random() * cdf[-1]
         return int(min(np.searchsorted(cdf, u, side="right"), len(cdf) - 1))
 
-    def _draw_row(self, matrix: Any, row: int) -> int:
+    def _draw_row(self, matrix: sp.csr_matrix, row: int) -> int:
         start, end = matrix.indptr[row], matrix.indptr[row + 1]
         if start == end:
             raise RuntimeError(f"row {row} of a matrix of {self.model.name!r} is empty")
@@ -140,15 +146,57 @@ class PomdpEnv(gymnasium.Env[np.int64, np.int64]):
         return f"{self.model.name}: state {state} ({self._last})\n"
 
 
-def register_envs() -> None:
-    """Register ``pomdpc/Model-v0`` with entry point ``runtime.gym:PomdpEnv`` (idempotent).
+def make_env(
+    model: Model | str | os.PathLike[str],
+    render_mode: str | None = None,
+    horizon: int | None = None,
+) -> gymnasium.Env:
+    """A :class:`PomdpEnv` truncated at the model's horizon: the entry point of ``ENV_ID``.
+
+    ``gymnasium.make`` keeps its own ``max_episode_steps`` argument and applies it as an
+    outer ``TimeLimit``: it shortens episodes below the model's horizon, but cannot lengthen
+    them past this inner limit; ``horizon`` (a keyword of ``make`` that reaches this function)
+    sets that limit.
+
+    Parameters
+    ----------
+    model : Model or path-like
+        The model, or a file :func:`compiler.io.load_model` reads.
+    render_mode : {None, "ansi"}
+        Passed to :class:`PomdpEnv`.
+    horizon : int, optional
+        Steps after which an episode is truncated. ``None`` (the default) takes the horizon
+        :func:`solver.simulation.simulate` uses, :func:`solver.simulation.default_horizon`
+        (an undiscounted model has none, so it runs untruncated); ``-1`` means no time limit,
+        as ``max_episode_steps=-1`` does for ``gymnasium.make``.
+
+    Returns
+    -------
+    gymnasium.Env
+        ``TimeLimit(PomdpEnv(model))``, or the bare ``PomdpEnv`` without a limit.
 
     Examples
     --------
-    >>> register_envs(); gymnasium.spec(ENV_ID).entry_point
-    'runtime.gym:PomdpEnv'
+    >>> from compiler.ir.testing_models import tiger
+    >>> env = gymnasium.make(ENV_ID, model=tiger())
+    >>> env.spec.max_episode_steps, env.spec.entry_point
+    (283, 'runtime.gym:make_env')
+    >>> gymnasium.make(ENV_ID, model=tiger(), max_episode_steps=5).spec.max_episode_steps
+    5
+    >>> gymnasium.make(ENV_ID, model=tiger(), horizon=1000).spec.max_episode_steps
+    1000
     """
-    pomdpc_gym_hook.register(gymnasium.envs.registration)
+    env = PomdpEnv(model, render_mode=render_mode)
+    if horizon is None and env.model.discount < 1.0:
+        horizon = default_horizon(env.model)
+    if horizon is None or horizon == -1:
+        return env
+    return TimeLimit(env, int(horizon))
 
 
-register_envs()
+#: ``"module:function"`` as Gymnasium's registry expects: a string keeps ``env.spec``
+#: serialisable (``EnvSpec.to_json`` refuses callables); derived so a rename cannot stale it.
+ENTRY_POINT = f"{__name__}:{make_env.__name__}"
+
+# Importing the module registers the id: Gymnasium 1.x's convention (no plugin entry points).
+gymnasium.register(id=ENV_ID, entry_point=ENTRY_POINT)

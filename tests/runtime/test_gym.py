@@ -1,16 +1,14 @@
-"""runtime.gym: any Model as a Gymnasium env, registered as pomdpc/Model-v0, sampling T, O
-and R as the model says (chi-square), passing gymnasium's own checker."""
+"""runtime.gym: any Model as a Gymnasium env, registered by Gymnasium 1.x's convention (module
+prefix or register_envs, nothing at interpreter start), truncated at the model's horizon,
+sampling T, O and R as the model says (chi-square), passing gymnasium's own checker."""
 
 from __future__ import annotations
 
 import json
-import os
-import site
 import subprocess
 import sys
 import warnings
 from collections import Counter
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -18,18 +16,20 @@ import pytest
 from scipy import stats
 
 gymnasium = pytest.importorskip("gymnasium")
-from gymnasium.envs.registration import namespace  # noqa: E402
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
+import runtime.gym  # noqa: E402
+from compiler.ir import testing_models  # noqa: E402
 from compiler.ir.model import Model  # noqa: E402
 from compiler.ir.space import FactoredSpace  # noqa: E402
-from pomdpc_gym_hook import DISABLE_VARIABLE  # noqa: E402
-from runtime.gym import ENV_ID, PomdpEnv, register_envs  # noqa: E402
+from runtime.gym import ENTRY_POINT, ENV_ID, PomdpEnv, make_env  # noqa: E402
+from solver.simulation import default_horizon  # noqa: E402
 from tests.compiler.formats.export_cases import scenario_files, tiger, valve2  # noqa: E402
 from tests.conftest import BENCHMARK_MODELS, PROJECT, needs_shared  # noqa: E402
 
 MODULE_ID = f"runtime.gym:{ENV_ID}"
-HOOK_PTH = "pomdpc_gym_hook.pth"
+#: the top-level packages of pomdpc (and the removed start-up hook)
+OUR_PACKAGES = ("compiler", "solver", "runtime", "ontology", "building_blocks", "pomdpc_gym_hook")
 
 
 @pytest.fixture
@@ -70,57 +70,43 @@ def test_make_after_importing_gymnasium_alone(tiger_npz):
     assert result.stdout.split() == ["3", "3", "2", "True"]
 
 
-def installed_hook() -> Path | None:
-    """The pomdpc_gym_hook.pth that ``pip install [-e] .`` put in a site directory, if any."""
-    directories = [*site.getsitepackages(), site.getusersitepackages()]
-    return next((p for d in directories if (p := Path(d) / HOOK_PTH).is_file()), None)
+def run_fresh(code: str, cwd: Path) -> subprocess.CompletedProcess:
+    """``code`` in a new interpreter of this environment."""
+    return subprocess.run([sys.executable, "-c", code], cwd=cwd, capture_output=True, text=True)
 
 
-def hook_missing_reason() -> str:
-    try:
-        metadata.distribution("pomdpc")
-    except metadata.PackageNotFoundError:
-        return f"pomdpc is not installed in {sys.prefix}, so no {HOOK_PTH} runs at start-up"
-    return (
-        f"pomdpc is installed in {sys.prefix} without {HOOK_PTH} (installed before the hook"
-        " existed?); run pip install -e '.[test]' again"
-    )
-
-
-needs_installed_hook = pytest.mark.skipif(installed_hook() is None, reason=hook_missing_reason())
-
-PLAIN_ID_SCRIPT = """
-import json, sys
-numpy_at_start = "numpy" in sys.modules
+MODULE_ID_SCRIPT = """
+import json, sys, warnings
 import gymnasium as gym
+from gymnasium.utils.env_checker import check_env
 env = gym.make({env_id!r}, model={model!r})
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    check_env(env)
+    check_env(env.unwrapped)
 observation, info = env.reset(seed=0)
 steps = [(int(observation), None, info)]
 for action in (0, 0, 1):  # listen, listen, open-left
     observation, reward, terminated, truncated, info = env.step(action)
     steps.append((int(observation), reward, info))
-print(json.dumps({{"steps": steps, "numpy_at_start": numpy_at_start}}))
+print(json.dumps({{"steps": steps, "warnings": [str(w.message) for w in caught],
+                  "max_episode_steps": env.spec.max_episode_steps}}))
 """
 
 
-def run_fresh(code: str, cwd: Path, **environment: str) -> subprocess.CompletedProcess:
-    """``code`` in a new interpreter of this environment, outside the project directory (so
-    only what is installed can be imported) and with the hook switch as given."""
-    env = {k: v for k, v in os.environ.items() if k != DISABLE_VARIABLE} | environment
-    return subprocess.run(
-        [sys.executable, "-c", code], cwd=cwd, env=env, capture_output=True, text=True
-    )
-
-
-@needs_installed_hook
-def test_plain_id_after_importing_gymnasium_alone(tiger_npz, tmp_path):
-    """The start-up hook registers pomdpc/Model-v0 in a fresh interpreter that only imports
-    gymnasium: reset and step work and info carries the true state (tiger: listening keeps
-    the state and costs 1; opening a door pays -100 or +10 by where the tiger is)."""
-    result = run_fresh(PLAIN_ID_SCRIPT.format(env_id=ENV_ID, model=str(tiger_npz)), tmp_path)
+@pytest.mark.parametrize("cwd", ["project", "elsewhere"])
+def test_module_prefixed_id_in_a_fresh_interpreter(tiger_npz, tmp_path, cwd):
+    """A fresh interpreter that imports only gymnasium makes the env through the module prefix
+    (in the checkout and, through the installed package, outside it): check_env passes, reset
+    and step work and info carries the true state (tiger: listening keeps the state and costs
+    1; opening a door pays -100 or +10 by where the tiger is)."""
+    script = MODULE_ID_SCRIPT.format(env_id=MODULE_ID, model=str(tiger_npz))
+    result = run_fresh(script, PROJECT if cwd == "project" else tmp_path)
     assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout)
-    assert report["numpy_at_start"] is False
+    # check_env of the made env only advises checking the unwrapped one; no other warning
+    assert [w for w in report["warnings"] if "different from the unwrapped" not in w] == []
+    assert report["max_episode_steps"] == default_horizon(tiger())
     (start, _, first), (o1, r1, after1), (o2, r2, after2), (_, r3, after3) = report["steps"]
     model = tiger()
     assert start == model.num_observations  # the "no observation yet" index
@@ -131,53 +117,100 @@ def test_plain_id_after_importing_gymnasium_alone(tiger_npz, tmp_path):
     assert after3["state_name"] == model.states.name(after3["state"])
 
 
-@needs_installed_hook
-@pytest.mark.skipif(
-    int(gymnasium.__version__.split(".")[0]) < 1,
-    reason="Gymnasium < 1.0 also registers the id through the gymnasium.envs entry point",
-)
-def test_without_the_hook_gymnasium_1_does_not_know_the_plain_id(tiger_npz, tmp_path):
-    """With the hook switched off, the same script fails: the plain id is there only
-    because of the hook (Gymnasium 1.x no longer loads gymnasium.envs entry points)."""
-    code = PLAIN_ID_SCRIPT.format(env_id=ENV_ID, model=str(tiger_npz))
-    result = run_fresh(code, tmp_path, **{DISABLE_VARIABLE: "1"})
-    assert result.returncode != 0
-    assert "NamespaceNotFound" in result.stderr and "pomdpc" in result.stderr
-
-
-@needs_installed_hook
-def test_start_up_imports_only_the_hook(tmp_path):
-    """Interpreter start imports the hook module and nothing heavy; importing gymnasium
-    registers the id without importing the compiler."""
+def test_register_envs_then_the_plain_id(tiger_npz, tmp_path):
+    """``import runtime.gym; gym.register_envs(runtime.gym)``: importing registers the id."""
     code = (
-        "import sys\n"
-        "heavy = ('numpy', 'scipy', 'compiler', 'gymnasium', 'pomdpc_gym_hook')\n"
-        "print(sorted(m for m in heavy if m in sys.modules))\n"
-        "print(sum(type(f).__name__ == '_RunAfterImport' for f in sys.meta_path))\n"
-        "import gymnasium\n"
-        "print(gymnasium.spec('pomdpc/Model-v0').entry_point, 'compiler' in sys.modules)\n"
+        "import gymnasium as gym\n"
+        "import runtime.gym\n"
+        "gym.register_envs(runtime.gym)\n"
+        f"env = gym.make({ENV_ID!r}, model={str(tiger_npz)!r})\n"
+        f"print(type(env.unwrapped).__name__, gym.spec({ENV_ID!r}).entry_point)\n"
     )
     result = run_fresh(code, tmp_path)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.splitlines() == [
-        "['pomdpc_gym_hook']",
-        "1",  # one pending finder, although site runs a venv's .pth lines twice
-        "runtime.gym:PomdpEnv False",
-    ]
+    assert result.stdout.split() == ["PomdpEnv", ENTRY_POINT]
+    gymnasium.register_envs(runtime.gym)
+    assert gymnasium.spec(ENV_ID).entry_point == ENTRY_POINT == "runtime.gym:make_env"
 
 
-def test_entry_point_registers_the_plain_id(tiger_npz):
-    """The gymnasium.envs entry point (loaded by Gymnasium 0.26-0.29 on import) registers
-    pomdpc/Model-v0 under its namespace; here it is loaded the way those versions do. It
-    names the start-up hook, not runtime.gym: those versions call it while gymnasium is
-    still half imported, when runtime.gym (a gymnasium.Env subclass) cannot load."""
-    (entry,) = [e for e in metadata.entry_points(group="gymnasium.envs") if e.name == "pomdpc"]
-    assert entry.value == "pomdpc_gym_hook:register"
-    with namespace(entry.name):
-        entry.load()()
-    register_envs()  # idempotent
-    env = gymnasium.make(ENV_ID, model=str(tiger_npz))
-    assert isinstance(env.unwrapped, PomdpEnv)
+def test_importing_gymnasium_alone_loads_nothing_of_pomdpc(tmp_path):
+    """No start-up hook: interpreter start loads neither numpy nor any pomdpc module, and
+    ``import gymnasium`` loads no pomdpc module, prints nothing and leaves the id unknown."""
+    code = (
+        "import sys\n"
+        f"ours = {OUR_PACKAGES!r}\n"
+        "at_start = sorted(m for m in sys.modules if m.split('.')[0] in (*ours, 'numpy'))\n"
+        "import gymnasium\n"
+        "after = sorted(m for m in sys.modules if m.split('.')[0] in ours)\n"
+        f"print(at_start, after, {ENV_ID!r} in gymnasium.registry)\n"
+    )
+    for cwd in (PROJECT, tmp_path):
+        result = run_fresh(code, cwd)
+        assert result.returncode == 0, result.stderr
+        assert (result.stdout, result.stderr) == ("[] [] False\n", "")
+
+
+def episode_lengths(env, episodes: int = 3) -> list[tuple[int, bool, bool]]:
+    """(steps, terminated, truncated) of ``episodes`` runs that always listen."""
+    lengths = []
+    for episode in range(episodes):
+        env.reset(seed=episode)
+        steps, terminated, truncated = 0, False, False
+        while not (terminated or truncated):
+            _, _, terminated, truncated, _ = env.step(0)
+            steps += 1
+        lengths.append((steps, terminated, truncated))
+    return lengths
+
+
+def test_episodes_truncate_at_the_models_horizon(tiger_npz):
+    """Listening never ends a tiger episode: TimeLimit truncates it at the horizon simulate
+    uses for the model's discount, computed from the model given to make."""
+    horizon = default_horizon(tiger())
+    env = gymnasium.make(MODULE_ID, model=str(tiger_npz))
+    assert env.spec.max_episode_steps == horizon == 283
+    assert episode_lengths(env) == [(horizon, False, True)] * 3
+    faster = testing_models.tiger(discount=0.5)
+    shorter = gymnasium.make(ENV_ID, model=faster)
+    assert shorter.spec.max_episode_steps == default_horizon(faster) < horizon
+    assert episode_lengths(shorter, 1) == [(default_horizon(faster), False, True)]
+
+
+def test_max_episode_steps_and_horizon_override_the_models_horizon(tiger_npz):
+    env = gymnasium.make(MODULE_ID, model=str(tiger_npz), max_episode_steps=7)
+    assert env.spec.max_episode_steps == 7
+    assert episode_lengths(env) == [(7, False, True)] * 3
+    longer = gymnasium.make(MODULE_ID, model=str(tiger_npz), horizon=400)
+    assert longer.spec.max_episode_steps == 400
+    assert episode_lengths(longer, 1) == [(400, False, True)]
+    # make's max_episode_steps is an outer TimeLimit: past the horizon, the inner one ends first
+    capped = gymnasium.make(MODULE_ID, model=str(tiger_npz), max_episode_steps=400)
+    assert episode_lengths(capped, 1) == [(default_horizon(tiger()), False, True)]
+    unlimited = gymnasium.make(MODULE_ID, model=str(tiger_npz), horizon=-1)
+    assert unlimited.spec.max_episode_steps is None
+    assert isinstance(make_env(tiger(), horizon=-1), PomdpEnv)
+
+
+def test_the_made_env_spec_round_trips(tiger_npz):
+    """env.spec names the entry point and the model file, serialises, and remakes the env."""
+    env = gymnasium.make(MODULE_ID, model=str(tiger_npz))
+    spec = gymnasium.envs.registration.EnvSpec.from_json(env.spec.to_json())
+    assert (spec.id, spec.entry_point, spec.kwargs) == (
+        ENV_ID,
+        ENTRY_POINT,
+        {"model": str(tiger_npz)},
+    )
+    again = gymnasium.make(spec)
+    assert again.spec.max_episode_steps == default_horizon(tiger())
+    assert episode_lengths(again, 1) == [(default_horizon(tiger()), False, True)]
+
+
+def test_an_undiscounted_model_runs_untruncated_unless_asked():
+    undiscounted = testing_models.tiger(discount=1.0)
+    assert isinstance(make_env(undiscounted), PomdpEnv)
+    env = gymnasium.make(ENV_ID, model=undiscounted, max_episode_steps=4)
+    assert env.spec.max_episode_steps == 4
+    assert episode_lengths(env, 1) == [(4, False, True)]
 
 
 @needs_shared
