@@ -1,29 +1,31 @@
-"""The ``pomdpc`` command line.
+"""The ``pomdpc`` command line: the top floor of the project, imported by nothing.
 
 Each group of subcommands lives in its own module exposing ``register(subparsers)``; this
 module only assembles them and turns every :class:`~compiler.errors.PomdpcError` into a
 ``FILE:LINE:COL: error: MESSAGE`` line on stderr with exit code 2 (no traceback).
 Located warnings (:class:`~compiler.errors.PomdpcWarning`) print as ``...: warning: ...``.
+
+Registering is cheap: the command modules are plain imports that need only the standard
+library and :mod:`compiler.errors`. What a command needs to run (the solvers and their numba
+kernels, the scenario compiler and the ontology, the format readers and writers) is imported
+inside that command's handler, so ``pomdpc --help`` or ``pomdpc info model.pomdp`` loads none
+of the rest. The CLI is the one place of the project where imports inside functions are the
+rule, for exactly this reason (``tests/test_architecture.py`` exempts it).
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
 import os
 import sys
 import warnings
 from collections.abc import Sequence
 
+from compiler.cli import model_commands, ontology_commands, simulate_commands, solve_commands
 from compiler.errors import PomdpcError, PomdpcWarning
 
 #: Modules contributing subcommands, in help order.
-COMMAND_MODULES = (
-    "compiler.cli.model_commands",
-    "compiler.cli.solve_commands",
-    "compiler.cli.simulate_commands",
-    "compiler.cli.ontology_commands",
-)
+COMMAND_GROUPS = (model_commands, solve_commands, simulate_commands, ontology_commands)
 
 EXIT_USER_ERROR = 2
 EXIT_INTERRUPTED = 130
@@ -39,26 +41,49 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):  #
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every available subcommand registered."""
+    """The argument parser with every subcommand registered (nothing heavy is imported).
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Its parsed arguments carry ``handler``, the function that runs the command.
+
+    Examples
+    --------
+    >>> build_parser().parse_args(["info", "tiger.pomdp"]).handler.__name__
+    'run_info'
+    """
     parser = argparse.ArgumentParser(
         prog="pomdpc",
         description="Compile POMDPs of robot missions from building blocks, solve them, run them.",
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
-    for module_name in COMMAND_MODULES:
-        try:
-            module = importlib.import_module(module_name)
-        except ModuleNotFoundError as exc:
-            if exc.name == module_name:  # that command group is not part of this build
-                continue
-            raise
-        module.register(subparsers)
+    for group in COMMAND_GROUPS:
+        group.register(subparsers)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``pomdpc`` with ``argv`` (default: ``sys.argv[1:]``) and return the exit code."""
+    """Run ``pomdpc`` with ``argv`` and return the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after ``pomdpc`` (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success, the command's own code (``validate``: 1 for a model with errors),
+        2 for a user error (printed as ``FILE:LINE:COL: error: ...``), 130 on Ctrl-C, 141
+        when the reader of the output went away.
+
+    Examples
+    --------
+    >>> main(["info", "no/such/model.pomdp"])
+    2
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     previous = warnings.showwarning

@@ -15,10 +15,12 @@ import time
 import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from compiler.errors import Location, ModelFileError, PomdpcWarning, ScenarioError
-from compiler.io import load_model, save_model, writer_for
-from compiler.ir.model import Model
+
+if TYPE_CHECKING:
+    from compiler.ir.model import Model
 
 DEFAULT_FORMATS = "npz,pomdp"
 DEFAULT_OUTDIR = "build"
@@ -138,6 +140,8 @@ def _compile_scenario(path: str) -> Model:
 
 def run_compile(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc compile``."""
+    from compiler.io import writer_for
+
     writers = [writer_for(name.strip()) for name in args.format.split(",") if name.strip()]
     if not writers:
         raise ModelFileError("no output format given", None, f"e.g. --format {DEFAULT_FORMATS}")
@@ -169,6 +173,8 @@ def run_compile(args: argparse.Namespace) -> int:
 
 def run_info(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc info``."""
+    from compiler.io import load_model
+
     model = load_model(args.model)
     summary = model.summary()
     if args.json:
@@ -197,6 +203,7 @@ def run_info(args: argparse.Namespace) -> int:
 
 def run_validate(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc validate``."""
+    from compiler.io import load_model
     from compiler.ir import check
 
     with warnings.catch_warnings(record=True) as caught:
@@ -221,6 +228,8 @@ def run_validate(args: argparse.Namespace) -> int:
 
 def run_convert(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc convert``."""
+    from compiler.io import load_model, save_model
+
     model = load_model(args.source)
     with _writing(Path(args.target)):
         save_model(model, args.target)

@@ -25,12 +25,15 @@ from __future__ import annotations
 
 import argparse
 import json
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from compiler.errors import Location, OntologyError, did_you_mean
 
+if TYPE_CHECKING:
+    from ontology.kb import KnowledgeBase
 
-def register(subparsers: Any) -> None:
+
+def register(subparsers: argparse._SubParsersAction) -> None:
     """Add ``pomdpc ontology ...`` to the CLI."""
     parser = subparsers.add_parser(
         "ontology",
@@ -61,7 +64,8 @@ def _common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
 
 
-def _kb(args: argparse.Namespace) -> Any:
+def _kb(args: argparse.Namespace) -> KnowledgeBase:
+    # owlready2 comes with the ontology: only the ontology commands may pay for it
     from ontology import load_knowledge_base
 
     return load_knowledge_base(args.owl)
@@ -109,7 +113,9 @@ def _walk(root: str, children: dict[str, list[str]], depth: int = 0) -> list[tup
     return out
 
 
-def _tree_json(kb: Any, name: str, children: dict[str, list[str]], own: dict[str, list[str]]):  # noqa: ANN202
+def _tree_json(
+    kb: KnowledgeBase, name: str, children: dict[str, list[str]], own: dict[str, list[str]]
+) -> dict[str, Any]:
     return {
         "class": name,
         "comment": kb.classes[name].comment,

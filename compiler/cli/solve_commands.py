@@ -20,19 +20,22 @@ from pathlib import Path
 
 from compiler.errors import Location, ModelFileError, PomdpcError
 
+#: The keys of :data:`solver.solve.METHODS`, in help order. Spelled out so that registering the
+#: command does not import the solvers; ``tests/compiler/cli/test_solve_commands.py`` checks
+#: that the two agree.
+METHOD_NAMES = ("sarsop", "hsvi", "pbvi", "perseus")
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the ``solve`` subcommand."""
-    from solver.solve import METHODS
-
     parser = subparsers.add_parser(
         "solve",
-        help="solve a model with a point-based solver (sarsop, hsvi, pbvi, perseus)",
+        help=f"solve a model with a point-based solver ({', '.join(METHOD_NAMES)})",
         description="Solve MODEL (.pomdp, .pomdpx, .npz, or a scenario .yaml compiled on the "
         "way) and print the lower and upper bounds on the value of its initial belief.",
     )
     parser.add_argument("model", metavar="MODEL", help="model file")
-    parser.add_argument("--method", default="sarsop", choices=sorted(METHODS))
+    parser.add_argument("--method", default="sarsop", choices=sorted(METHOD_NAMES))
     parser.add_argument(
         "--timeout", type=float, default=60.0, metavar="S", help="seconds of solving (60)"
     )
