@@ -1,4 +1,9 @@
-"""One entry point for every point-based solver: :func:`solve`.
+"""One entry point for every point-based solver: :func:`solve`, over the :class:`Solver` protocol.
+
+:data:`METHODS` names the solver classes; each is a :class:`Solver`: built on a model with a
+seed, a progress callback and its own options, then run once to return an
+:class:`~solver.policy.alpha.AlphaVectorPolicy`. A new method (finite-state controllers, LTL
+products) joins by following the protocol and adding itself to :data:`METHODS`.
 
 Examples
 --------
@@ -10,7 +15,7 @@ Examples
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol
 
 from compiler.errors import PomdpcError, did_you_mean
 from compiler.ir.model import Model
@@ -21,8 +26,69 @@ from solver.progress import ProgressCallback
 from solver.search.hsvi import HSVI
 from solver.search.sarsop import SARSOP
 
-#: Method name -> solver class (each has ``run(timeout=..., target_gap=...)``).
-METHODS: dict[str, type] = {"sarsop": SARSOP, "hsvi": HSVI, "pbvi": PBVI, "perseus": Perseus}
+
+class Solver(Protocol):
+    """What :func:`solve` asks of a solver class: built on one model, then run once.
+
+    Parameters
+    ----------
+    model : Model
+        The POMDP to solve (rewards to maximise, discount below 1).
+    seed : int
+        Seed of the solver's random choices (same seed, same backups).
+    progress : callable, optional
+        Called with a :class:`~solver.progress.ProgressEvent` after each improvement step.
+    **options
+        The method's own keywords (``face_grid`` for every method, ``num_beliefs`` for
+        Perseus, ...).
+
+    Examples
+    --------
+    >>> from compiler.ir.testing_models import tiger
+    >>> solver: Solver = METHODS["hsvi"](tiger(), seed=0, progress=None)
+    >>> solver.run(timeout=5.0, target_gap=1e-2).method
+    'hsvi'
+    """
+
+    #: The name the policy carries (``policy.method``).
+    method: str
+
+    def __init__(
+        self,
+        model: Model,
+        *,
+        seed: int = 0,
+        progress: ProgressCallback | None = None,
+        **options: Any,
+    ) -> None: ...
+
+    def run(self, *, timeout: float, target_gap: float) -> AlphaVectorPolicy:
+        """Improve the bounds at the initial belief and return the best policy found.
+
+        Parameters
+        ----------
+        timeout : float
+            Seconds of solving after the initial bounds; Ctrl-C also ends the run.
+        target_gap : float
+            Stop once ``upper - lower`` at the initial belief is at most this.
+
+        Returns
+        -------
+        AlphaVectorPolicy
+            With ``lower`` and ``upper`` at the initial belief, ``history`` (a
+            :class:`~solver.policy.alpha.BoundsHistory` of the run) and ``info`` holding at
+            least ``"seconds"`` (the solving time), which the benchmarks read.
+        """
+        ...
+
+
+#: Method name -> solver class.
+METHODS: dict[str, type[Solver]] = {
+    "sarsop": SARSOP,
+    "hsvi": HSVI,
+    "pbvi": PBVI,
+    "perseus": Perseus,
+}
 
 
 class SolverError(PomdpcError, ValueError):

@@ -30,6 +30,9 @@ from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
+from compiler.atomic import atomic_path
+from compiler.errors import Location, ModelFileError
+
 
 @runtime_checkable
 class Policy(Protocol):
@@ -121,8 +124,6 @@ class AlphaVectorPolicy:
     # -- persistence -----------------------------------------------------------------
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the policy as ``.npz`` (bit-identical on :meth:`load`), atomically."""
-        from compiler.atomic import atomic_path
-
         header = {
             "format": "pomdpc-policy",
             "version": 1,
@@ -144,8 +145,6 @@ class AlphaVectorPolicy:
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> AlphaVectorPolicy:
         """Read a policy written by :meth:`save`."""
-        from compiler.errors import Location, ModelFileError
-
         try:
             data = np.load(Path(path), allow_pickle=False)
             header = json.loads(bytes(data["header"]).decode())
