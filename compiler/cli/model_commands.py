@@ -25,8 +25,8 @@ if TYPE_CHECKING:
 DEFAULT_FORMATS = "npz,pomdp"
 DEFAULT_OUTDIR = "build"
 SCENARIO_SUFFIXES = (".yaml", ".yml")
-#: Hand-written formats whose rows are printed with few digits: checked at validate's
-#: Cassandra tolerance instead of the tight one for compiled models.
+#: Hand-written formats whose rows are printed with few digits: checked at the ``typed``
+#: tolerance of :data:`compiler.ir.check.TOLERANCES` instead of the ``exact`` one.
 FOREIGN_SUFFIXES = (".pomdp", ".pomdpx")
 EXIT_MODEL_ERRORS = 1
 
@@ -205,6 +205,7 @@ def run_validate(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc validate``."""
     from compiler.io import load_model
     from compiler.ir import check
+    from compiler.scenario.check import explain_rows
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", PomdpcWarning)
@@ -213,8 +214,8 @@ def run_validate(args: argparse.Namespace) -> int:
         message = warning.message
         print(message.format() if isinstance(message, PomdpcWarning) else f"warning: {message}")
     foreign = Path(args.model).suffix.lower() in FOREIGN_SUFFIXES
-    atol = check.CASSANDRA_ATOL if foreign else check.DEFAULT_ATOL
-    diagnostics = check.check_model(model, atol)
+    atol = check.TOLERANCES.typed if foreign else check.TOLERANCES.exact
+    diagnostics = explain_rows(model, check.check_model(model, atol))
     if diagnostics:
         print(check.format_diagnostics(diagnostics, args.model))
     errors = check.errors(diagnostics)

@@ -1,39 +1,46 @@
-"""Check that a :class:`~compiler.ir.model.Model` is a well-formed POMDP, naming what is wrong.
+"""The one checker of a :class:`~compiler.ir.model.Model`: rows, ranges, belief, reachability.
 
-:func:`check_model` returns a list of :class:`Diagnostic` (errors and warnings);
-:func:`validate_model` raises :class:`~compiler.errors.ValidationError` when there is an
-error; :func:`format_diagnostics` renders them the way the CLI prints them
-(``FILE:LINE:COL: error: MESSAGE``). ``pomdpc validate`` is built from these three.
+Every user checks through this module and its one table of tolerances, :data:`TOLERANCES`:
+``pomdpc validate``, the scenario check after compiling, the exporters' preflight and the
+``.pomdp`` / ``.pomdpx`` readers. :func:`check_model` returns :class:`Diagnostic` s (errors and
+warnings), :func:`validate_model` raises :class:`~compiler.errors.ValidationError` on the
+first error and :func:`format_diagnostics` renders them as the CLI prints them
+(``FILE:LINE:COL: error: MESSAGE``).
+
+Tolerances
+----------
+One table, :data:`TOLERANCES` (a frozen :class:`Tolerances`); nothing else in the project
+defines a tolerance on "sums to 1":
+
+========  =======  ===========================================================================
+name      value    why
+========  =======  ===========================================================================
+exact     1e-9     What pomdpc builds or the user writes in pomdpc's own formats: compiled rows
+                   of T and O (sums of a few float64 terms), a scenario's initial-belief
+                   marginals, ``.npz`` models. Only float rounding is forgiven; a
+                   ``.pomdp`` start belief further than this from 1 is renormalised.
+typed     1e-5     Foreign hand-typed files whose numbers are printed with few digits: rows
+                   such as ``0.066667 * 15`` and the benchmark start beliefs summing to
+                   1.000005, 1.000008 and 0.99999946 (pomdp-solve's and SARSOP's tolerance).
+                   The ``.pomdp`` / ``.pomdpx`` readers, ``pomdpc validate`` of such files, and
+                   the exporters' preflight (a model read from such a file may be exported).
+========  =======  ===========================================================================
+
+:data:`DEFAULT_ATOL` and :data:`CASSANDRA_ATOL` are the names the two had before the table.
 
 Checks
 ------
-Errors:
+Errors: a row ``T[a][s, :]`` or ``O[a][s', :]`` not summing to 1 (:func:`off_one`; an empty row
+too), a negative or non-finite entry of T or O (:func:`bad_entries`), a non-finite reward, a
+``b0`` that is not a distribution, a discount outside ``(0, 1]``. Warnings: states unreachable
+from ``b0`` (:func:`reachable_states`), observations never emitted from a reachable state,
+discount 1, a label holding in no state. :func:`unrevealed_observed` finds a variable marked
+``observed`` that the observation model does not reveal.
 
-- every row ``T[a][s, :]`` and ``O[a][s', :]`` sums to 1 within ``atol`` (a row summing to
-  0, a state with no outgoing transitions, is an error too);
-- every entry of T and O is finite and non-negative;
-- every reward is finite;
-- ``b0`` is finite, non-negative and sums to 1 within ``atol``;
-- the discount lies in ``(0, 1]``.
-
-Warnings:
-
-- states unreachable from the support of ``b0`` under any sequence of actions (a
-  breadth-first search over the union of the transition graphs, ``scipy.sparse.csgraph``);
-- observations no action ever emits from a reachable state;
-- discount exactly 1 (undiscounted: point-based solvers need a finite horizon);
-- a state label (atomic proposition) that holds in no state.
-
-Tolerance
----------
-:data:`DEFAULT_ATOL` = 1e-9 is for compiled models (sums of a few float64 terms);
-:data:`CASSANDRA_ATOL` = 1e-5 matches what Cassandra-format readers (and SARSOP's parser)
-accept for hand-written ``.pomdp`` files whose rows are printed with few digits.
-
-Every message names the action, state and observation by name. For a model compiled by
-the lower tier, a bad row's diagnostic also lists the ops that wrote that row (replayed from
-``Model.provenance`` with :func:`compiler.lower.build.trace_entry`) and is located at the last of
-them, so the CLI prints the scenario line to fix.
+The IR knows no ops, so a row diagnostic carries ``(table, action, state, column)`` and
+nothing about who wrote it; the layer that has the ops adds the writers
+(:func:`compiler.scenario.check.explain_rows`, which replays them with
+:func:`compiler.lower.trace.row_writers`).
 
 Examples
 --------
@@ -44,7 +51,7 @@ Examples
 >>> m = Model(S, A, S, [np.array([[0.9, 0.2], [0.0, 1.0]])], [np.eye(2)],
 ...           np.zeros((2, 1)), np.array([1.0, 0.0]), 0.95)
 >>> print(format_diagnostics(check_model(m)))
-error: T row of state 'ok' under action 'wait' sums to 1.1, not 1
+error: the T row of action 'wait' from state 'ok' sums to 1.1, not 1
 """
 
 from __future__ import annotations
@@ -60,14 +67,129 @@ from scipy.sparse.csgraph import breadth_first_order
 from compiler.errors import Location, ValidationError
 from compiler.ir.model import Model
 
-#: Row-sum tolerance for models compiled by pomdpc.
-DEFAULT_ATOL = 1e-9
-#: Row-sum tolerance for hand-written Cassandra ``.pomdp`` files.
-CASSANDRA_ATOL = 1e-5
+
+@dataclass(frozen=True)
+class Tolerances:
+    """How far from 1 a row or belief may sum (the table of the module docstring).
+
+    Attributes
+    ----------
+    exact : float
+        pomdpc's own models: compiled rows, scenario belief marginals, ``.npz``.
+    typed : float
+        Hand-typed foreign files (``.pomdp``, ``.pomdpx``) and the exporters' preflight.
+
+    Examples
+    --------
+    >>> TOLERANCES.exact < TOLERANCES.typed
+    True
+    """
+
+    exact: float = 1e-9
+    typed: float = 1e-5
+
+
+#: The one table of tolerances on "sums to 1".
+TOLERANCES = Tolerances()
+#: Former name of ``TOLERANCES.exact`` (the default of every check).
+DEFAULT_ATOL = TOLERANCES.exact
+#: Former name of ``TOLERANCES.typed``.
+CASSANDRA_ATOL = TOLERANCES.typed
 #: At most this many rows (states, entries) are reported per check; the rest are counted.
 MAX_REPORTS = 10
+#: How the row of each table is named: T rows are from-states, O rows end states.
+ROW_ROLE = {"T": "from state", "O": "at end state"}
 
 Severity = Literal["error", "warning"]
+
+
+def off_one(totals: np.ndarray | float, atol: float) -> np.ndarray | bool:
+    """Where a sum is not 1: ``|total - 1| > atol``, or the total is not finite.
+
+    The one test of "sums to 1" of the project (rows, beliefs, factor tables).
+
+    Parameters
+    ----------
+    totals : ndarray or float
+        Row sums, or one belief's total.
+    atol : float
+        A field of :data:`TOLERANCES`.
+
+    Returns
+    -------
+    ndarray of bool or bool
+
+    Examples
+    --------
+    >>> off_one(np.array([1.0, 1.000005, 0.9, np.nan]), TOLERANCES.typed).tolist()
+    [False, False, True, True]
+    >>> off_one(1.000005, TOLERANCES.exact)
+    True
+    """
+    close = np.abs(np.asarray(totals, dtype=np.float64) - 1.0) <= atol
+    return ~close if close.ndim else not bool(close)
+
+
+def row_sums(matrix: sp.spmatrix | np.ndarray) -> np.ndarray:
+    """The sum of each row of a (sparse) matrix, as a flat float64 array.
+
+    Examples
+    --------
+    >>> row_sums(sp.csr_matrix([[0.5, 0.4], [0.0, 1.0]])).tolist()
+    [0.9, 1.0]
+    """
+    return np.asarray(matrix.sum(axis=1), dtype=np.float64).ravel()
+
+
+def bad_entries(matrix: sp.csr_matrix) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(rows, cols, values)`` of the negative or non-finite stored entries of ``matrix``.
+
+    Examples
+    --------
+    >>> rows, cols, values = bad_entries(sp.csr_matrix([[1.2, -0.2], [0.0, 1.0]]))
+    >>> rows.tolist(), cols.tolist(), values.tolist()
+    ([0], [1], [-0.2])
+    """
+    data = matrix.data
+    bad = ~np.isfinite(data) | (data < 0)
+    rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))[bad]
+    return rows, matrix.indices[bad], data[bad]
+
+
+def row_subject(table: str, action: str, state: str) -> str:
+    """How every message names a row: ``the T row of action 'go' from state 'a'``.
+
+    Examples
+    --------
+    >>> row_subject("O", "listen", "left")
+    "the O row of action 'listen' at end state 'left'"
+    """
+    return f"the {table} row of action '{action}' {ROW_ROLE[table]} '{state}'"
+
+
+def row_sum_message(table: str, action: str, state: str, total: float) -> str:
+    """The message of a row not summing to 1.
+
+    Examples
+    --------
+    >>> row_sum_message("T", "go", "a", 0.9)
+    "the T row of action 'go' from state 'a' sums to 0.9, not 1"
+    """
+    return f"{row_subject(table, action, state)} sums to {total:.12g}, not 1"
+
+
+def entry_message(table: str, action: str, state: str, column: str, value: float) -> str:
+    """The message of a negative or non-finite entry of T or O.
+
+    Examples
+    --------
+    >>> entry_message("T", "go", "a", "b", -0.2)
+    "the T row of action 'go' from state 'a' gives 'b' the negative probability -0.2"
+    """
+    kind = "negative" if np.isfinite(value) else "non-finite"
+    return (
+        f"{row_subject(table, action, state)} gives '{column}' the {kind} probability {value:.12g}"
+    )
 
 
 @dataclass(frozen=True)
@@ -85,11 +207,14 @@ class Diagnostic:
     table : str or None
         ``"T"``, ``"O"``, ``"R"`` or ``"b0"`` when the finding belongs to one.
     action, state : str or None
-        Names of the offending action and state.
+        Names of the offending action and state (the row).
     location : Location or None
-        Scenario position of the op that last wrote the offending row.
+        Scenario position of an op that wrote the offending row (added by the layer that
+        has the ops).
     ops : tuple of str
-        The ops that wrote the offending row (``FILE:LINE:COL op #i (function table)``).
+        The ops that wrote the offending row (``'set' at FILE:LINE:COL``), added likewise.
+    column : str or None
+        The offending entry's end state (``T``) or observation (``O``).
     """
 
     severity: Severity
@@ -100,6 +225,7 @@ class Diagnostic:
     state: str | None = None
     location: Location | None = None
     ops: tuple[str, ...] = field(default_factory=tuple)
+    column: str | None = None
 
     def format(self, default_location: str | None = None) -> str:
         """``LOCATION: severity: message`` (location: the op's, else ``default_location``)."""
@@ -107,7 +233,7 @@ class Diagnostic:
         prefix = f"{where}: " if where else ""
         text = f"{prefix}{self.severity}: {self.message}"
         if self.ops:
-            text += " (written by " + "; ".join(self.ops) + ")"
+            text += " (written by " + ", ".join(self.ops) + ")"
         return text
 
 
@@ -116,7 +242,6 @@ def check_model(
     atol: float = DEFAULT_ATOL,
     *,
     reachability: bool = True,
-    explain: bool = True,
     max_reports: int = MAX_REPORTS,
 ) -> list[Diagnostic]:
     """Check ``model`` and return every finding, errors first.
@@ -125,12 +250,9 @@ def check_model(
     ----------
     model : Model
     atol : float
-        Tolerance on row sums and on the sum of ``b0``.
+        Tolerance on row sums and on the sum of ``b0`` (a field of :data:`TOLERANCES`).
     reachability : bool
         Also look for unreachable states and never-emitted observations (warnings).
-    explain : bool
-        For models carrying lower-tier provenance, name the ops that wrote each bad row
-        (for the first ``max_reports`` bad rows of the model).
     max_reports : int
         Per check, report at most this many offending rows by name, then count the rest.
 
@@ -141,7 +263,6 @@ def check_model(
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.ir.model import Model
     >>> from compiler.ir.space import FactoredSpace
     >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
     >>> m = Model(S, A, S, [np.eye(2)], [np.eye(2)], np.zeros((2, 1)), [1.0, 0.0], 0.9)
@@ -151,12 +272,11 @@ def check_model(
     warning: observation 'b' never emitted from a reachable state under any action
     """
     found: list[Diagnostic] = []
-    explainer = _Explainer(model, max_reports if explain else 0)
     for a in range(model.num_actions):
         for kind, matrix in (("T", model.T[a]), ("O", model.O[a])):
-            found += _check_rows(model, kind, a, matrix, atol, explainer, max_reports)
+            found += check_rows(model, kind, a, matrix, atol, max_reports)
     found += _check_rewards(model, max_reports)
-    found += _check_belief(model, atol)
+    found += check_belief(model, atol)
     if not 0.0 < model.discount <= 1.0:
         found.append(
             Diagnostic("error", "discount", f"discount {model.discount:g} is outside (0, 1]")
@@ -177,108 +297,79 @@ def check_model(
     return sorted(found, key=lambda d: d.severity != "error")
 
 
-def _check_rows(
+def check_rows(
     model: Model,
-    kind: str,
-    a: int,
+    table: str,
+    action: int,
     matrix: sp.csr_matrix,
-    atol: float,
-    explainer: _Explainer,
-    max_reports: int,
+    atol: float = DEFAULT_ATOL,
+    max_reports: int = MAX_REPORTS,
 ) -> list[Diagnostic]:
-    action = model.actions.name(a)
-    out: list[Diagnostic] = []
-    data = matrix.data
-    bad_entries = ~np.isfinite(data) | (data < 0)
-    if bad_entries.any():
-        rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))[bad_entries]
-        cols = matrix.indices[bad_entries]
-        col_space = model.states if kind == "T" else model.observations
-        what = "end state" if kind == "T" else "observation"
-        for r, c, v in list(zip(rows, cols, data[bad_entries], strict=True))[:max_reports]:
-            code = "negative" if np.isfinite(v) else "non-finite"
-            out.append(
-                _row_diagnostic(
-                    model,
-                    kind,
-                    a,
-                    int(r),
-                    int(c),
-                    explainer,
-                    code,
-                    f"{kind} entry of state '{model.states.name(r)}', {what} "
-                    f"'{col_space.name(c)}' under action '{action}' is {v:g}",
-                )
-            )
-        out += _truncated(int(bad_entries.sum()), max_reports, f"bad {kind} entries of '{action}'")
-    sums = np.asarray(matrix.sum(axis=1)).ravel()
-    off = np.flatnonzero(~(np.abs(sums - 1.0) <= atol))
-    for r in off[:max_reports]:
-        out.append(
-            _row_diagnostic(
-                model,
-                kind,
-                a,
-                int(r),
-                None,
-                explainer,
-                "row-sum",
-                f"{kind} row of state '{model.states.name(r)}' under action '{action}' sums to "
-                f"{sums[r]:.10g}, not 1",
-            )
-        )
-    out += _truncated(off.size, max_reports, f"{kind} rows of '{action}' not summing to 1")
-    return out
+    """The rows of ``matrix`` (``T[action]`` or ``O[action]``) that are not distributions.
 
+    Bad entries (negative, non-finite) come first, then rows whose sum is :func:`off_one`.
 
-def _row_diagnostic(
-    model: Model,
-    kind: str,
-    a: int,
-    row: int,
-    col: int | None,
-    explainer: _Explainer,
-    code: str,
-    message: str,
-) -> Diagnostic:
-    ops, location = explainer.explain(kind, a, row, col)
-    return Diagnostic(
-        "error", code, message, kind, model.actions.name(a), model.states.name(row), location, ops
-    )
+    Parameters
+    ----------
+    model : Model
+        Names the action, states and observations.
+    table : {"T", "O"}
+    action : int
+    matrix : csr_matrix
+        The table's matrix for ``action``.
+    atol : float
+        A field of :data:`TOLERANCES`.
+    max_reports : int
+        Report at most this many entries and this many rows by name, then count the rest.
 
+    Returns
+    -------
+    list of Diagnostic
+        Errors.
 
-class _Explainer:
-    """Names the ops that wrote a bad row, for the first ``budget`` bad rows of a model.
-
-    Each explanation replays the ops on one row (cheap, but not free at 10^5 states), so a
-    badly broken model is explained for its first rows only.
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from compiler.ir.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> m = Model(S, A, S, [[[1.2, -0.2], [0, 1]]], [np.eye(2)], np.zeros((2, 1)), [1, 0], 0.9)
+    >>> [d.message for d in check_rows(m, "T", 0, m.T[0])]
+    ["the T row of action 'go' from state 'a' gives 'b' the negative probability -0.2"]
     """
-
-    def __init__(self, model: Model, budget: int):
-        self.model = model
-        self.budget = budget if model.provenance else 0
-
-    def explain(
-        self, kind: str, a: int, row: int, col: int | None
-    ) -> tuple[tuple[str, ...], Location | None]:
-        if self.budget <= 0:
-            return (), None
-        self.budget -= 1
-        from compiler.lower.build import (
-            trace_entry,  # lazy: validate also serves models read from files
+    name = model.actions.name(action)
+    col_space = model.states if table == "T" else model.observations
+    out: list[Diagnostic] = []
+    rows, cols, values = bad_entries(matrix)
+    for r, c, v in list(zip(rows, cols, values, strict=True))[:max_reports]:
+        state, column = model.states.name(int(r)), col_space.name(int(c))
+        out.append(
+            Diagnostic(
+                "error",
+                "negative" if np.isfinite(v) else "non-finite",
+                entry_message(table, name, state, column, float(v)),
+                table,
+                name,
+                state,
+                column=column,
+            )
         )
-
-        try:
-            steps = trace_entry(self.model, kind, a, row, col)
-        except Exception:  # noqa: BLE001 - provenance not from the lower tier: no explanation
-            return (), None
-        location = steps[-1].op.source if steps else None
-        return tuple(_describe_op(step) for step in steps), location
-
-
-def _describe_op(step) -> str:  # noqa: ANN001
-    where = f"{step.op.source} " if step.op.source is not None else ""
-    return f"{where}op #{step.index} ({step.op.function} {step.op.table})"
+    out += _truncated(rows.size, max_reports, f"bad {table} entries of '{name}'")
+    sums = row_sums(matrix)
+    off = np.flatnonzero(off_one(sums, atol))
+    for r in off[:max_reports]:
+        state = model.states.name(int(r))
+        out.append(
+            Diagnostic(
+                "error",
+                "row-sum",
+                row_sum_message(table, name, state, float(sums[r])),
+                table,
+                name,
+                state,
+            )
+        )
+    out += _truncated(off.size, max_reports, f"{table} rows of '{name}' not summing to 1")
+    return out
 
 
 def _truncated(count: int, shown: int, what: str) -> list[Diagnostic]:
@@ -304,7 +395,28 @@ def _check_rewards(model: Model, max_reports: int) -> list[Diagnostic]:
     return out + _truncated(len(bad), max_reports, "non-finite rewards")
 
 
-def _check_belief(model: Model, atol: float) -> list[Diagnostic]:
+def check_belief(model: Model, atol: float = DEFAULT_ATOL) -> list[Diagnostic]:
+    """The error of a ``b0`` that is not a distribution (non-finite, negative, sum off 1).
+
+    Parameters
+    ----------
+    model : Model
+    atol : float
+        A field of :data:`TOLERANCES`.
+
+    Returns
+    -------
+    list of Diagnostic
+        At most one error.
+
+    Examples
+    --------
+    >>> from compiler.ir.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> m = Model(S, A, S, [np.eye(2)], [np.eye(2)], np.zeros((2, 1)), [0.5, 0.4], 0.9)
+    >>> [d.message for d in check_belief(m)]
+    ['the initial belief sums to 0.9, not 1']
+    """
     b0 = model.b0
     if not np.all(np.isfinite(b0)):
         return [Diagnostic("error", "belief", "the initial belief has a non-finite entry", "b0")]
@@ -321,7 +433,7 @@ def _check_belief(model: Model, atol: float) -> list[Diagnostic]:
             )
         ]
     total = float(b0.sum())
-    if abs(total - 1.0) > atol:
+    if off_one(total, atol):
         return [
             Diagnostic("error", "belief", f"the initial belief sums to {total:.10g}, not 1", "b0")
         ]
@@ -413,7 +525,6 @@ def unrevealed_observed(model: Model) -> tuple[str, int, int, int, int] | None:
     >>> from compiler.ir.space import FactoredSpace, Variable
     >>> S = FactoredSpace([Variable("door", ("open", "shut"), observed=True)])
     >>> A = FactoredSpace.flat(["go"], "action"); Z = FactoredSpace.flat(["beep"], "obs")
-    >>> from compiler.ir.model import Model
     >>> m = Model(S, A, Z, [np.eye(2)], [np.ones((2, 1))], np.zeros((2, 1)), [1.0, 0], 0.9)
     >>> unrevealed_observed(m)
     ('door', 0, 0, 0, 1)
@@ -478,6 +589,42 @@ def errors(diagnostics: Sequence[Diagnostic]) -> list[Diagnostic]:
     return [d for d in diagnostics if d.severity == "error"]
 
 
+def raise_on_errors(diagnostics: Sequence[Diagnostic]) -> list[Diagnostic]:
+    """Raise on the first error of ``diagnostics``; return them when there is none.
+
+    For callers that add writers to the diagnostics (``explain_rows``) before raising.
+
+    Parameters
+    ----------
+    diagnostics : sequence of Diagnostic
+        Errors first, as :func:`check_model` returns them.
+
+    Returns
+    -------
+    list of Diagnostic
+        The warnings.
+
+    Raises
+    ------
+    ValidationError
+        Located at the first error's location (when known); the message counts the others.
+
+    Examples
+    --------
+    >>> raise_on_errors([Diagnostic("error", "belief", "the initial belief sums to 0.9, not 1")])
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ValidationError: error: the initial belief sums to 0.9, not 1
+    """
+    bad = errors(diagnostics)
+    if bad:
+        first = bad[0]
+        more = f" (and {len(bad) - 1} more errors)" if len(bad) > 1 else ""
+        hint = ("written by " + ", ".join(first.ops)) if first.ops else None
+        raise ValidationError(first.message + more, first.location, hint)
+    return list(diagnostics)
+
+
 def validate_model(model: Model, atol: float = DEFAULT_ATOL, **options) -> list[Diagnostic]:  # noqa: ANN003
     """Raise on the first error of :func:`check_model`; return the warnings otherwise.
 
@@ -496,23 +643,14 @@ def validate_model(model: Model, atol: float = DEFAULT_ATOL, **options) -> list[
     Raises
     ------
     ValidationError
-        Located at the op that wrote the first bad row (when known); the message counts
-        the other errors.
+        The first error; the message counts the others.
 
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.ir.model import Model
     >>> from compiler.ir.space import FactoredSpace
     >>> S = FactoredSpace.flat(["a"]); A = FactoredSpace.flat(["go"], "action")
     >>> validate_model(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[0.0]], [1.0], 0.9))
     []
     """
-    found = check_model(model, atol, **options)
-    bad = errors(found)
-    if bad:
-        first = bad[0]
-        more = f" (and {len(bad) - 1} more errors)" if len(bad) > 1 else ""
-        hint = ("written by " + "; ".join(first.ops)) if first.ops else None
-        raise ValidationError(first.message + more, first.location, hint)
-    return found
+    return raise_on_errors(check_model(model, atol, **options))

@@ -136,6 +136,57 @@ def trace_entry(
     return steps
 
 
+def row_writers(
+    model: Model,
+    table: str,
+    action: str | int,
+    row: str | int,
+    col: str | int | None = None,
+    ops: Sequence[Op] | None = None,
+) -> list[TraceStep]:
+    """The ops that wrote a row of ``T`` or ``O`` (or one entry of it): the one answer to "who
+    wrote this bad row", for the scenario check and ``pomdpc validate``.
+
+    The ops are replayed on that row (:func:`trace_entry`), which is exact: an op counts only
+    if it changed the row, unlike matching its ``actions`` and ``rows`` patterns, which names
+    ops whose function writes nothing there (a ``cols`` pattern, a condition on parameters).
+
+    Parameters
+    ----------
+    model : Model
+        The compiled model.
+    table : {"T", "O"}
+    action, row : str or int
+        Action and state (T: from-state, O: end state), by name or index.
+    col : str or int, optional
+        One entry's column (end state or observation); omit for the whole row.
+    ops : sequence of Op, optional
+        The ops, in application order; default: read from ``model.provenance``.
+
+    Returns
+    -------
+    list of TraceStep
+        Empty when no op wrote the row, or the model carries no lower-tier provenance.
+
+    Examples
+    --------
+    >>> from compiler.lower.build import compile_ops
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> ops = [Op("set", "T", rows="b", params={"value": 0.5})]
+    >>> m = compile_ops(S, A, S, ops, b0="*", discount=0.9)
+    >>> [len(row_writers(m, "T", "go", r)) for r in ("a", "b")]
+    [0, 1]
+    """
+    if ops is None:
+        try:
+            ops = [Op.from_json(record) for record in model.provenance]
+        except (KeyError, TypeError, ValueError):  # provenance not written by the lower tier
+            return []
+    if not ops:
+        return []
+    return trace_entry(model, table, action, row, col, ops)
+
+
 def _initial_value(table: str, row: int, col: int | None) -> float:
     if table == "T":
         return 1.0 if col is None or col == row else 0.0

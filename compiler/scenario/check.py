@@ -1,9 +1,10 @@
-"""After compiling a scenario: every row of T and O must be a distribution.
+"""After compiling a scenario: rows of T and O must be distributions, ``observed`` revealed.
 
-A row that does not sum to 1 is the scenario author's mistake, so it is reported as a
-:class:`~compiler.errors.ScenarioError` at the line of the first op that wrote the row, naming
-the action, the state (by name) and every op that wrote it. The ops that "wrote" a row are those
-whose footprint covers it: their table, ``actions`` and ``rows`` patterns select it.
+The checks themselves are :mod:`compiler.ir.check`'s (one tolerance table, one wording); this
+module adds what only a layer holding the ops can: which ops wrote a bad row
+(:func:`compiler.lower.trace.row_writers`, replayed exactly). :func:`check_rows` raises the
+first bad row as a :class:`~compiler.errors.ScenarioError` at the line of the first op that
+wrote it; :func:`explain_rows` adds the writers to ``pomdpc validate``'s diagnostics.
 
 Examples
 --------
@@ -13,7 +14,7 @@ Examples
 >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
 >>> m = Model(S, A, S, [np.array([[0.5, 0.4], [0, 1]])], [np.eye(2)], np.zeros((2, 1)),
 ...           np.array([1.0, 0]), 0.9)
->>> check_rows(m, [], Location("s.yaml", 1, 1), atol=1e-9)
+>>> check_rows(m, [], Location("s.yaml", 1, 1))
 Traceback (most recent call last):
 ...
 compiler.errors.ScenarioError: s.yaml:1:1: error: the T row of action 'go' from state 'a' sums to 0.9, not 1; no op writes it (add ops for it, or a 'normalize' op)
@@ -21,87 +22,94 @@ compiler.errors.ScenarioError: s.yaml:1:1: error: the T row of action 'go' from 
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 
 import numpy as np
 
 from compiler.errors import Location, ScenarioError
-from compiler.ir.check import unrevealed_observed
+from compiler.ir.check import (
+    MAX_REPORTS,
+    TOLERANCES,
+    Diagnostic,
+    bad_entries,
+    entry_message,
+    off_one,
+    row_sum_message,
+    row_sums,
+    unrevealed_observed,
+)
 from compiler.ir.model import Model
-from compiler.lower.build import Op
+from compiler.lower.op import Op
+from compiler.lower.trace import TraceStep, row_writers
 
-ROLE = {"T": "from state", "O": "at end state"}
-
-
-def bad_rows(model: Model, table: str, atol: float) -> tuple[tuple[int, int, float] | None, int]:
-    """The first ``(action, row, row_sum)`` of ``T`` or ``O`` not summing to 1, and how many.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> from compiler.ir.space import FactoredSpace
-    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
-    >>> m = Model(S, A, S, [np.eye(2)], [np.zeros((2, 2))], np.zeros((2, 1)), [1.0, 0], 0.9)
-    >>> bad_rows(m, "O", 1e-9)
-    ((0, 0, 0.0), 2)
-    """
-    first, count = None, 0
-    for action, matrix in enumerate(model.T if table == "T" else model.O):
-        sums = np.asarray(matrix.sum(axis=1)).ravel()
-        off = np.flatnonzero(np.abs(sums - 1.0) > atol)
-        if off.size and first is None:
-            first = (action, int(off[0]), float(sums[off[0]]))
-        count += int(off.size)
-    return first, count
+#: The diagnostics of :mod:`compiler.ir.check` that name one row of T or O.
+ROW_CODES = ("row-sum", "negative", "non-finite")
 
 
-def row_writers(model: Model, ops: Sequence[Op], table: str, action: int, row: int) -> list[Op]:
-    """The ops whose table, action pattern and row pattern select ``(action, row)``.
+def describe_writers(steps: Sequence[TraceStep]) -> tuple[str, ...]:
+    """``'set' at FILE:LINE:COL`` for each op that wrote a row, in application order.
 
     Examples
     --------
-    >>> import numpy as np
-    >>> from compiler.ir.space import FactoredSpace
-    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
-    >>> m = Model(S, A, S, [np.eye(2)], [np.eye(2)], np.zeros((2, 1)), [1.0, 0], 0.9)
-    >>> op = Op("set", "T", "go", "b", "*", {"value": 0.5})
-    >>> [len(row_writers(m, [op], "T", 0, r)) for r in (0, 1)]
-    [0, 1]
+    >>> op = Op("set", "T", source=Location("s.yaml", 3, 5))
+    >>> describe_writers([TraceStep(0, op, "go", 0.0, 1.0)])
+    ("'set' at s.yaml:3:5",)
     """
-    return [
-        op
-        for op in ops
-        if op.table == table
-        and _selects(model.actions.select(op.actions), action)
-        and _selects(model.states.select(op.rows), row)
-    ]
+    return tuple(
+        f"'{step.op.function}' at {step.op.source if step.op.source is not None else '(generated)'}"
+        for step in steps
+    )
 
 
-def _selects(sorted_indices: np.ndarray, index: int) -> bool:
-    position = int(np.searchsorted(sorted_indices, index))
-    return position < sorted_indices.size and int(sorted_indices[position]) == index
+def explain_rows(
+    model: Model, diagnostics: Sequence[Diagnostic], budget: int = MAX_REPORTS
+) -> list[Diagnostic]:
+    """Add to the first ``budget`` row diagnostics the ops that wrote the row (or the entry).
 
+    Each is located at the last writer with a scenario position, so ``pomdpc validate``
+    prints the line to fix. Replaying costs microseconds per op and row, hence the budget.
 
-def first_negative(model: Model, table: str) -> tuple[int, int, int, float] | None:
-    """``(action, row, col, value)`` of the first negative entry of ``T`` or ``O``, or None.
+    Parameters
+    ----------
+    model : Model
+        The checked model; its ``provenance`` holds the ops (none: nothing is added).
+    diagnostics : sequence of Diagnostic
+        From :func:`compiler.ir.check.check_model`.
+    budget : int
+        Explain at most this many row diagnostics, in order.
+
+    Returns
+    -------
+    list of Diagnostic
 
     Examples
     --------
-    >>> import numpy as np
+    >>> from compiler.ir.check import check_model
     >>> from compiler.ir.space import FactoredSpace
-    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
-    >>> m = Model(S, A, S, [np.array([[1.2, -0.2], [0, 1]])], [np.eye(2)], np.zeros((2, 1)),
-    ...           [1.0, 0], 0.9)
-    >>> first_negative(m, "T")
-    (0, 0, 1, -0.2)
-    """
-    for action, matrix in enumerate(model.T if table == "T" else model.O):
-        negative = np.flatnonzero(matrix.data < 0)
-        if negative.size:
-            position = int(negative[0])
-            row = int(np.searchsorted(matrix.indptr, position, side="right") - 1)
-            return action, row, int(matrix.indices[position]), float(matrix.data[position])
-    return None
+    >>> from compiler.lower.build import compile_ops
+    >>> S = FactoredSpace.flat(["a"]); A = FactoredSpace.flat(["go"], "action")
+    >>> op = Op("add", "T", params={"value": 1.0}, source=Location("m.yaml", 3, 3))
+    >>> m = compile_ops(S, A, S, [op, Op("set", "O", params={"value": 1.0})], b0="*",
+    ...                 discount=0.9)
+    >>> print(explain_rows(m, check_model(m))[0].format())
+    m.yaml:3:3: error: the T row of action 'go' from state 'a' sums to 2, not 1 (written by 'add' at m.yaml:3:3)
+    """  # noqa: E501
+    out: list[Diagnostic] = []
+    for diagnostic in diagnostics:
+        if budget > 0 and diagnostic.code in ROW_CODES and model.provenance:
+            budget -= 1
+            steps = row_writers(
+                model, diagnostic.table, diagnostic.action, diagnostic.state, diagnostic.column
+            )
+            located = [step.op.source for step in steps if step.op.source is not None]
+            diagnostic = dataclasses.replace(
+                diagnostic,
+                ops=describe_writers(steps),
+                location=located[-1] if located else None,
+            )
+        out.append(diagnostic)
+    return out
 
 
 def _row_error(
@@ -117,28 +125,21 @@ def _row_error(
 ) -> ScenarioError:
     """The error for row ``where = (table, action, row)``, at the first op that wrote it."""
     table, action, row = where
-    writers = row_writers(model, ops, table, action, row)
-    if not writers:
+    steps = row_writers(model, table, action, row, ops=ops) if ops else []
+    if not steps:
         return ScenarioError(f"{subject}; no op writes it{suffix}", fallback, hint_unwritten)
-    names = ", ".join(
-        f"'{op.function}' at {op.source if op.source is not None else '(generated)'}"
-        for op in writers
-    )
-    location = next((op.source for op in writers if op.source is not None), fallback)
+    names = ", ".join(describe_writers(steps))
+    location = next((s.op.source for s in steps if s.op.source is not None), fallback)
     return ScenarioError(f"{subject}; written by {names}{suffix}", location, hint)
 
 
-def _row_subject(model: Model, table: str, action: int, row: int) -> str:
-    return (
-        f"the {table} row of action '{model.actions.name(action)}' "
-        f"{ROLE[table]} '{model.states.name(row)}'"
-    )
-
-
-def check_rows(model: Model, ops: Sequence[Op], fallback: Location, *, atol: float) -> None:
+def check_rows(
+    model: Model, ops: Sequence[Op], fallback: Location, *, atol: float = TOLERANCES.exact
+) -> None:
     """Raise a located :class:`ScenarioError` for the first T or O row that is no distribution.
 
-    A row is refused if it holds a negative entry or its sum is off 1 by more than ``atol``.
+    Per table (T, then O), a negative or non-finite entry is reported before a row whose
+    sum is off 1 (:func:`compiler.ir.check.off_one`); the message counts the other bad rows.
 
     Parameters
     ----------
@@ -149,31 +150,42 @@ def check_rows(model: Model, ops: Sequence[Op], fallback: Location, *, atol: flo
     fallback : Location
         Where to report a row no op wrote (the scenario's start).
     atol : float
-        Allowed ``|row sum - 1|``.
+        Allowed ``|row sum - 1|``: compiled rows are exact (``TOLERANCES.exact``).
     """
     for table in ("T", "O"):
-        negative = first_negative(model, table)
-        if negative is not None:
-            action, row, col, value = negative
-            col_name = (model.states if table == "T" else model.observations).name(col)
-            subject = (
-                f"{_row_subject(model, table, action, row)} gives '{col_name}' the negative "
-                f"probability {value:.12g}"
-            )
-            raise _row_error(
-                model,
-                ops,
-                (table, action, row),
-                subject,
-                fallback=fallback,
-                hint="probabilities must not be negative: check 'add' ops and 'values' blocks",
-            )
-        first, count = bad_rows(model, table, atol)
+        matrices = model.T if table == "T" else model.O
+        columns = model.states if table == "T" else model.observations
+        for action, matrix in enumerate(matrices):
+            rows, cols, values = bad_entries(matrix)
+            if rows.size:
+                row = int(rows[0])
+                subject = entry_message(
+                    table,
+                    model.actions.name(action),
+                    model.states.name(row),
+                    columns.name(int(cols[0])),
+                    float(values[0]),
+                )
+                raise _row_error(
+                    model,
+                    ops,
+                    (table, action, row),
+                    subject,
+                    fallback=fallback,
+                    hint="probabilities must not be negative: check 'add' ops and 'values' blocks",
+                )
+        first, count = None, 0
+        for action, matrix in enumerate(matrices):
+            sums = row_sums(matrix)
+            off = np.flatnonzero(off_one(sums, atol))
+            if off.size and first is None:
+                first = (action, int(off[0]), float(sums[off[0]]))
+            count += int(off.size)
         if first is None:
             continue
         action, row, total = first
         others = f"; {count - 1} more {table} rows are off" if count > 1 else ""
-        subject = f"{_row_subject(model, table, action, row)} sums to {total:.12g}, not 1"
+        subject = row_sum_message(table, model.actions.name(action), model.states.name(row), total)
         raise _row_error(
             model,
             ops,

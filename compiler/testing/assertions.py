@@ -37,6 +37,7 @@ from typing import Any
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, PatternError
 from compiler.ir.check import DEFAULT_ATOL, check_model, errors, format_diagnostics
+from compiler.scenario.check import explain_rows
 
 __all__ = ["assert_entry", "assert_stochastic", "assert_valid", "entry_value"]
 
@@ -70,7 +71,7 @@ def assert_valid(model: Model, atol: float = DEFAULT_ATOL) -> None:
     >>> assert_valid(Model(S, A, S, [[[1.0]]], [[[1.0]]], [[0.0]], [1.0], 0.9))
     """
     __tracebackhide__ = True  # pytest: show the user's test line, not ours
-    _fail_on(errors(check_model(model, atol)), model)
+    _fail_on(errors(explain_rows(model, check_model(model, atol))), model)
 
 
 def assert_stochastic(model: Model, atol: float = DEFAULT_ATOL) -> None:
@@ -96,12 +97,12 @@ def assert_stochastic(model: Model, atol: float = DEFAULT_ATOL) -> None:
     Traceback (most recent call last):
     ...
     AssertionError: 1 problem in model 'model':
-      error: T row of state 's' under action 'a' sums to 0.5, not 1
+      error: the T row of action 'a' from state 's' sums to 0.5, not 1
     """
     __tracebackhide__ = True  # pytest: show the user's test line, not ours
     found = [
         d
-        for d in check_model(model, atol, reachability=False)
+        for d in explain_rows(model, check_model(model, atol, reachability=False))
         if d.severity == "error" and d.table in ("T", "O")
     ]
     _fail_on(found, model)

@@ -121,7 +121,7 @@ def test_validate_exit_codes(tmp_path, capsys):
     broken.save(tmp_path / "broken.npz")
     code, out, _ = run(capsys, "validate", tmp_path / "broken.npz")
     assert code == 1
-    assert "error: T row of state 'a' under action 'go' sums to 0.7" in out
+    assert "error: the T row of action 'go' from state 'a' sums to 0.7" in out
     code, _, err = run(capsys, "validate", tmp_path / "absent.npz")
     assert code == 2 and "no such file" in err
 

@@ -5,16 +5,18 @@ import pytest
 import scipy.sparse as sp
 
 from compiler.errors import Location, ValidationError
-from compiler.ir.model import Model
-from compiler.ir.space import FactoredSpace, Variable
 from compiler.ir.check import (
     CASSANDRA_ATOL,
     check_model,
     format_diagnostics,
+    raise_on_errors,
     reachable_states,
     validate_model,
 )
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
 from compiler.lower.build import Op, compile_ops
+from compiler.scenario.check import explain_rows
 
 S = FactoredSpace.flat(["home", "away", "lost"])
 A = FactoredSpace.flat(["stay", "go"], "action")
@@ -43,16 +45,19 @@ def test_a_good_model_has_no_findings():
 def test_non_stochastic_rows_name_action_and_state():
     T = [np.eye(3), np.array([[0.0, 0.9, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0]])]
     found = messages(model(T=T), "error")
-    assert "T row of state 'home' under action 'go' sums to 0.9, not 1" in found
-    assert "T row of state 'lost' under action 'go' sums to 0, not 1" in found
+    assert "the T row of action 'go' from state 'home' sums to 0.9, not 1" in found
+    assert "the T row of action 'go' from state 'lost' sums to 0, not 1" in found
 
 
 def test_observation_rows_negative_and_non_finite_entries():
     O = [np.array([[0.5, 0.5], [1.2, -0.2], [0.5, 0.5]]), np.full((3, 2), 0.5)]
     found = messages(model(O=O), "error")
-    assert "O entry of state 'away', observation 'noisy' under action 'stay' is -0.2" in found
+    assert (
+        "the O row of action 'stay' at end state 'away' gives 'noisy' the negative probability -0.2"
+        in found
+    )
     T = [np.eye(3), np.array([[np.nan, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])]
-    assert any("is nan" in text for text in messages(model(T=T), "error"))
+    assert any("the non-finite probability nan" in text for text in messages(model(T=T), "error"))
 
 
 def test_rewards_belief_and_discount():
@@ -124,18 +129,20 @@ def test_bad_rows_of_a_compiled_model_name_the_ops_and_are_located_at_the_last_o
         Op("set", "O", params={"value": 1.0}, source=Location("w.yaml", 9, 3)),
     ]
     m = compile_ops(states, actions, FactoredSpace.flat(["o"], "z"), ops, b0="*", discount=0.9)
-    found = check_model(m)
+    found = explain_rows(m, check_model(m))
     assert [d.state for d in found] == ["R1|Facing", "R2|Facing"]
     assert found[0].location == Location("w.yaml", 5, 3)
-    assert found[0].ops == ("w.yaml:5:3 op #0 (set T)",)
+    assert found[0].ops == ("'set' at w.yaml:5:3",)
     text = format_diagnostics(found, "w.yaml")
     assert text.splitlines()[0] == (
-        "w.yaml:5:3: error: T row of state 'R1|Facing' under action 'greet' sums to 1.8, "
-        "not 1 (written by w.yaml:5:3 op #0 (set T))"
+        "w.yaml:5:3: error: the T row of action 'greet' from state 'R1|Facing' sums to 1.8, "
+        "not 1 (written by 'set' at w.yaml:5:3)"
     )
     with pytest.raises(ValidationError) as info:
-        validate_model(m)
-    assert str(info.value).startswith("w.yaml:5:3: error: T row of state 'R1|Facing'")
+        raise_on_errors(explain_rows(m, check_model(m)))
+    assert str(info.value).startswith(
+        "w.yaml:5:3: error: the T row of action 'greet' from state 'R1|Facing'"
+    )
     assert "(and 1 more errors)" in str(info.value)
 
 
@@ -168,6 +175,7 @@ def test_only_the_first_bad_rows_are_explained():
     actions = FactoredSpace.flat(["a", "b"], "action")
     ops = [Op("add", "T", params={"value": 0.1}, source=Location("big.yaml", 2, 3))]
     m = compile_ops(states, actions, FactoredSpace.flat(["o"], "z"), ops, b0="*", discount=0.9)
-    rows = [d for d in check_model(m, max_reports=5) if d.code == "row-sum" and d.table == "T"]
+    explained = explain_rows(m, check_model(m, max_reports=5), budget=5)
+    rows = [d for d in explained if d.code == "row-sum" and d.table == "T"]
     assert len(rows) == 10  # 5 reported per action
     assert [bool(d.ops) for d in rows] == [True] * 5 + [False] * 5

@@ -106,9 +106,9 @@ def test_assert_valid_and_assert_stochastic_list_the_problems():
     with pytest.raises(AssertionError) as info:
         assert_stochastic(bad)
     message = str(info.value)
-    assert "T row of state 'a' under action 'go' sums to 2, not 1" in message
-    assert "written by m.yaml:3:3 op #0 (add T)" in message
-    with pytest.raises(AssertionError, match="O row of state 'a'"):
+    assert "the T row of action 'go' from state 'a' sums to 2, not 1" in message
+    assert "written by 'add' at m.yaml:3:3" in message
+    with pytest.raises(AssertionError, match="the O row of action 'go' at end state 'a'"):
         assert_valid(bad)
 
 
