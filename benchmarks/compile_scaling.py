@@ -1,6 +1,6 @@
 """How compile time and peak memory grow with the model: a table for 10^2 ... 10^5 states.
 
-Each row compiles one scenario YAML file with :func:`compiler.scenario.document.compile_file` in a
+Each row compiles one scenario YAML file with :func:`compiler.pipeline.compile_file` in a
 fresh subprocess (so peak memory is that compile's alone, not the largest so far) and
 reports the wall time of loading + checking the YAML and of compiling the ops, the peak
 resident memory (``ru_maxrss``, which includes the ~50 MB of the interpreter, numpy and
@@ -116,11 +116,11 @@ ROW_SOURCES: dict[str, Callable[[int, Path], list[Row]]] = {
 
 def measure_one(path: str) -> dict:
     """Compile one scenario in this process; return times, peak memory and sizes."""
-    from compiler.scenario.document import compile_scenario, load_scenario
+    from compiler.pipeline import compile_scenario, expand_scenario, load_scenario
 
     baseline_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     start = time.perf_counter()
-    scenario = load_scenario(path)
+    scenario = expand_scenario(load_scenario(path))  # rules expanded while loading, as before
     loaded = time.perf_counter()
     model = compile_scenario(scenario)
     done = time.perf_counter()

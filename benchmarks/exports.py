@@ -66,7 +66,7 @@ UP_LINE_LIMIT = 5000
 
 
 def scenario_model(folder: Path, exponent: int) -> tuple[Model, float]:
-    from compiler.scenario.document import compile_file
+    from compiler.pipeline import compile_file
 
     path = folder / f"local{exponent}.yaml"
     path.write_text(yaml.safe_dump(factored_scenario(exponent), sort_keys=False))

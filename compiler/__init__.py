@@ -1,12 +1,36 @@
 """pomdpc compiler: scenario YAML and building blocks to flat POMDP matrices.
 
 The public IR is :class:`compiler.ir.model.Model` over :class:`compiler.ir.space.FactoredSpace`;
-:func:`compiler.io.load_model` and :func:`compiler.io.save_model` read and write every format.
+:func:`compile_file` (:mod:`compiler.pipeline`) compiles a scenario, :func:`load_model` and
+:func:`save_model` (:mod:`compiler.io`) read and write every format.
+
+The IR names are imported here; the pipeline's and the readers' are re-exported lazily (PEP 562
+module ``__getattr__``, as scipy does), so that importing :mod:`compiler` or :mod:`compiler.ir`
+does not load the scenario, upper or lower tier, the formats or the ontology.
+
+Examples
+--------
+>>> from compiler import Model, compile_file, load_model, save_model
+>>> compile_file.__module__, load_model.__module__
+('compiler.pipeline', 'compiler.io')
 """
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
 
 from compiler.errors import Location, ModelFileError, PomdpcError, PomdpcWarning, ScenarioError
 from compiler.ir.model import Model, belief_update, expected_reward
 from compiler.ir.space import FactoredSpace, Variable
+
+if TYPE_CHECKING:  # what the lazy names are, for type checkers and editors
+    from compiler.io import load_model, save_model
+    from compiler.pipeline import compile_file, compile_scenario, compile_text
+
+#: Names of the pipeline (:mod:`compiler.pipeline`), imported on first use.
+PIPELINE_NAMES = ("compile_file", "compile_scenario", "compile_text")
+#: Names of the readers and writers (:mod:`compiler.io`), imported on first use.
+IO_NAMES = ("load_model", "save_model")
 
 __all__ = [
     "FactoredSpace",
@@ -18,5 +42,31 @@ __all__ = [
     "ScenarioError",
     "Variable",
     "belief_update",
+    "compile_file",
+    "compile_scenario",
+    "compile_text",
     "expected_reward",
+    "load_model",
+    "save_model",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """The lazily re-exported names: imports their module on first use (PEP 562)."""
+    if name in PIPELINE_NAMES:
+        from compiler import pipeline
+
+        value = getattr(pipeline, name)
+    elif name in IO_NAMES:
+        from compiler import io
+
+        value = getattr(io, name)
+    else:
+        raise AttributeError(f"module 'compiler' has no attribute {name!r}")
+    globals()[name] = value  # later look-ups skip this function
+    return value
+
+
+def __dir__() -> list[str]:
+    """The module's names, the lazy ones included (PEP 562)."""
+    return sorted({*globals(), *__all__})

@@ -7,8 +7,9 @@ superimposition rule: T starts as the frame axiom, O and R as zero), and every o
 it, in application order, with its scenario ``FILE:LINE:COL``, the value before and after, and
 for ops from the upper tier their ``origin`` (rule, instance, ancestors).
 
-The ops are traced with :func:`compiler.lower.build.trace_entry`; the model is compiled without the
-row-sum check, so a scenario whose rows do not sum to 1 can be explained too.
+The scenario goes through :mod:`compiler.pipeline` (rules expanded, ops lowered) without the
+row-sum check, so a scenario whose rows do not sum to 1 can be explained too; the ops are traced
+with :func:`compiler.lower.build.trace_entry`.
 
 Examples
 --------
@@ -30,7 +31,7 @@ from compiler.errors import PomdpcError
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, PatternError
 from compiler.lower.build import TraceStep, trace_entry
-from compiler.scenario.document import compile_scenario, load_scenario
+from compiler.pipeline import expand_scenario, load_scenario, lower_scenario
 
 #: Arguments each table takes after its name: (required, optional).
 FORMS = {
@@ -169,8 +170,8 @@ def explain_entry(path: str | os.PathLike[str], table: str, names: Sequence[str]
     T[listen] tiger-left -> tiger-left = 1
     starts as the frame axiom (every variable keeps its value); no op changed it
     """
-    scenario = load_scenario(path)
-    model = compile_scenario(scenario, check=False)
+    scenario = expand_scenario(load_scenario(path))
+    model = lower_scenario(scenario)
     action, row, col = _entry(model, table, names)
     steps = trace_entry(model, table, action, row, col, ops=list(scenario.ops))
     lines = _header(model, table, action, row, col)

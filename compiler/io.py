@@ -1,8 +1,8 @@
 """Reading and writing models by file extension.
 
 Each format lives in its own module with ``read(path) -> Model`` and/or
-``write(model, path)``; this module only maps extensions to them, importing lazily so that a
-format's optional dependencies are needed only when that format is used.
+``write(model, path)`` (:mod:`compiler.formats`); this module only maps extensions to them. A
+scenario ``.yaml`` is read by compiling it (:func:`compiler.pipeline.compile_file`).
 
 Examples
 --------
@@ -12,42 +12,41 @@ Examples
 
 from __future__ import annotations
 
-import importlib
 import os
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
+from compiler import pipeline
 from compiler.errors import Location, ModelFileError, did_you_mean
+from compiler.formats import drn, pddl, prism
+from compiler.formats.cassandra import file as cassandra
+from compiler.formats.pomdpx import file as pomdpx
+from compiler.formats.rddl import writer as rddl
 from compiler.ir.model import Model
 
-#: extension -> "module:function" returning a Model
-READERS: dict[str, str] = {
-    ".npz": "compiler.ir.model:Model.load",
-    ".pomdp": "compiler.formats.cassandra.file:read",
-    ".pomdpx": "compiler.formats.pomdpx.file:read",
-    ".yaml": "compiler.scenario.document:compile_file",
-    ".yml": "compiler.scenario.document:compile_file",
+Reader = Callable[[Path], Model]
+#: Writers may return what they wrote (the RDDL and PDDL ones do); callers ignore it.
+Writer = Callable[[Model, Path], object]
+
+#: extension -> the function reading a Model from such a file
+READERS: dict[str, Reader] = {
+    ".npz": Model.load,
+    ".pomdp": cassandra.read,
+    ".pomdpx": pomdpx.read,
+    ".yaml": pipeline.compile_file,
+    ".yml": pipeline.compile_file,
 }
 
-#: format name -> ("module:function" taking (model, path), file suffix)
-WRITERS: dict[str, tuple[str, str]] = {
-    "npz": ("compiler.ir.model:Model.save", ".npz"),
-    "pomdp": ("compiler.formats.cassandra.file:write", ".pomdp"),
-    "pomdpx": ("compiler.formats.pomdpx.file:write", ".pomdpx"),
-    "rddl": ("compiler.formats.rddl.writer:write", "_domain.rddl"),
-    "pddl": ("compiler.formats.pddl:write", "_domain.pddl"),
-    "drn": ("compiler.formats.drn:write", ".drn"),
-    "prism": ("compiler.formats.prism:write", ".prism"),
+#: format name -> (the function writing a model to a path, file suffix)
+WRITERS: dict[str, tuple[Writer, str]] = {
+    "npz": (Model.save, ".npz"),
+    "pomdp": (cassandra.write, ".pomdp"),
+    "pomdpx": (pomdpx.write, ".pomdpx"),
+    "rddl": (rddl.write, "_domain.rddl"),
+    "pddl": (pddl.write, "_domain.pddl"),
+    "drn": (drn.write, ".drn"),
+    "prism": (prism.write, ".prism"),
 }
-
-
-def _resolve(target: str) -> Callable[..., Any]:
-    module_name, _, attr_path = target.partition(":")
-    obj: Any = importlib.import_module(module_name)
-    for attr in attr_path.split("."):
-        obj = getattr(obj, attr)
-    return obj
 
 
 def _suffix(path: Path) -> str:
@@ -81,30 +80,27 @@ def load_model(path: str | os.PathLike[str]) -> Model:
             Location(str(file)),
             did_you_mean(suffix, READERS),
         )
-    try:
-        reader = _resolve(READERS[suffix])
-    except (ImportError, AttributeError):
-        raise ModelFileError(
-            f"reading '{suffix}' files is not available in this installation",
-            Location(str(file)),
-        ) from None
-    return reader(file)
+    return READERS[suffix](file)
 
 
-def writer_for(format_name: str) -> tuple[Callable[[Model, Path], None], str]:
-    """Return ``(write, suffix)`` for a format name such as ``"pomdp"``."""
+def writer_for(format_name: str) -> tuple[Writer, str]:
+    """Return ``(write, suffix)`` for a format name such as ``"pomdp"``.
+
+    Examples
+    --------
+    >>> writer_for("POMDP")[1]
+    '.pomdp'
+    >>> writer_for("pomdq")
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ModelFileError: error: unknown output format 'pomdq' (did you mean 'pomdp'?)
+    """
     key = format_name.lower().lstrip(".")
     if key not in WRITERS:
         raise ModelFileError(
             f"unknown output format '{format_name}'", None, did_you_mean(key, WRITERS)
         )
-    target, suffix = WRITERS[key]
-    try:
-        return _resolve(target), suffix
-    except (ImportError, AttributeError):
-        raise ModelFileError(
-            f"writing '{key}' files is not available in this installation"
-        ) from None
+    return WRITERS[key]
 
 
 def format_of(path: str | os.PathLike[str]) -> str:

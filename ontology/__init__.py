@@ -19,6 +19,8 @@ import os
 from pathlib import Path
 
 from ontology.kb import KnowledgeBase, ResolvedInstance, ResolvedParameter
+from ontology.owl import read_owl
+from ontology.source import read_classes, read_instances
 
 ONTOLOGY_DIR = Path(__file__).resolve().parent
 #: The class taxonomy (source of the generated OWL file).
@@ -49,8 +51,6 @@ def load_knowledge_base(path: str | os.PathLike[str] | None = None) -> Knowledge
     >>> "LabRegC" in load_knowledge_base().instances
     True
     """
-    from ontology.owl import read_owl
-
     file = Path(path) if path is not None else OWL_FILE
     key = (str(file.resolve()), file.stat().st_mtime if file.exists() else 0.0)
     if key not in _cache:
@@ -60,8 +60,6 @@ def load_knowledge_base(path: str | os.PathLike[str] | None = None) -> Knowledge
 
 def load_source() -> KnowledgeBase:
     """The knowledge base read from its YAML source (what ``ontology.build`` writes to OWL)."""
-    from ontology.source import read_classes, read_instances
-
     instances = [i for f in sorted(BLOCKS_DIR.glob("*.yaml")) for i in read_instances(f)]
     return KnowledgeBase(read_classes(CLASSES_FILE), instances)
 

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 
 from ontology import OWL_FILE, load_knowledge_base, load_source
 from ontology.kb import KnowledgeBase
+from ontology.owl import write_owl
 
 
 def describe(kb: KnowledgeBase) -> dict[str, object]:
@@ -57,8 +58,6 @@ def differences(expected: KnowledgeBase, actual: KnowledgeBase) -> list[str]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Write (or with ``--check`` verify) the OWL file; return the exit code."""
-    from ontology.owl import write_owl
-
     parser = argparse.ArgumentParser(prog="python -m ontology.build", description=__doc__)
     parser.add_argument("--check", action="store_true", help="only verify the committed file")
     parser.add_argument("-o", "--output", default=str(OWL_FILE), help="where to write")

@@ -133,7 +133,7 @@ def _require_scenario(path: str, hint: str) -> None:
 
 def _compile_scenario(path: str) -> Model:
     _require_scenario(path, "to change the format of an existing model use 'pomdpc convert'")
-    from compiler.scenario.document import compile_file
+    from compiler.pipeline import compile_file
 
     return compile_file(path)
 

@@ -1,4 +1,4 @@
-"""Scenario YAML files: load, check line by line, compile through the lower tier to a Model.
+"""Scenario YAML documents parsed into a :class:`Scenario` (no matrices are built here).
 
 A scenario names its variables (modalities), actions, observations, discount and initial
 belief, and builds T, O and R from lower-tier ops (``ops:``), reward entries (``rewards:``) and,
@@ -21,53 +21,42 @@ examples, is ``docs/scenario-format.md``; in short::
       - {actions: listen, value: -1}
     labels:                          # atomic propositions: name -> state pattern
       tiger_left: tiger-left
-    rules: [...]                     # handed to compiler.upper.expand.expand_rules
+    rules: [...]                     # left to the upper tier (compiler.upper.expand)
 
-Ops apply in a fixed order: the ``rules:`` expansion first (knowledge-base blocks), then the
-``ops:`` entries in file order (hand-written refinements), then ``rewards:``. After compiling,
-every row of every ``T[a]`` and ``O[a]`` must be a distribution (no negative entry, a sum of 1
-within :data:`ROW_ATOL`); the first row that is not is reported at the line of the first op
-that wrote it, naming the action, the state and every op that wrote the row.
-
-Every mistake raises :class:`~compiler.errors.ScenarioError` with ``FILE:LINE:COL``.
+:func:`parse_scenario` checks every section but ``rules:``, which it keeps as its located node
+(:attr:`Scenario.rules`); the actions the rules' blocks create are handed in by the caller
+(``rule_actions``), so this floor never imports the upper tier. :mod:`compiler.pipeline` runs
+the whole chain: parse, expand the rules, lower, check. Every mistake raises
+:class:`~compiler.errors.ScenarioError` with ``FILE:LINE:COL``.
 
 Examples
 --------
->>> model = compile_text('''
+>>> from compiler.yaml_lines import parse_yaml
+>>> scenario = parse_scenario(parse_yaml('''
 ... name: coin
 ... discount: 0.9
 ... variables: {side: [heads, tails]}
 ... actions: [look]
-... ops:
-...   - {function: set, table: O, rows: "*", cols: "*", params: {value: 0.5}}
 ... rewards:
 ...   - {states: heads, value: 1}
-... ''')
->>> model.num_states, model.R[:, 0].tolist(), model.metadata["scenario"]
-(2, [1.0, 0.0], '<string>')
+... '''), "<string>")
+>>> scenario.spaces.states.names(), [op.function for op in scenario.ops], scenario.rules
+(['heads', 'tails'], ['add'], None)
 """
 
 from __future__ import annotations
 
-import os
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from compiler.errors import Location, ScenarioError
-from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Pattern
-from compiler.lower.build import Op, compile_ops
-from compiler.scenario.check import check_observed, check_rows
-from compiler.scenario.ops import (
-    ScenarioSpaces,
-    expand_rules,
-    parse_labels,
-    parse_ops,
-    parse_rewards,
-    rule_actions,
-)
+from compiler.lower.build import Op
+from compiler.scenario.ops import parse_labels, parse_ops, parse_rewards
 from compiler.scenario.spaces import (
+    ScenarioSpaces,
     parse_actions,
     parse_initial,
     parse_name,
@@ -75,7 +64,7 @@ from compiler.scenario.spaces import (
     parse_variables,
     variable_locations,
 )
-from compiler.yaml_lines import YamlNode, load_yaml, parse_yaml
+from compiler.yaml_lines import YamlNode
 
 TOP_LEVEL_KEYS = (
     "name",
@@ -93,13 +82,11 @@ TOP_LEVEL_KEYS = (
     "rules",
 )
 SENSES = ("reward", "cost")
-#: Tolerance on the row sums of compiled T and O (they are built exactly, so it is tight).
-ROW_ATOL = 1e-9
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """A checked scenario, ready to compile.
+    """A checked scenario document: its spaces, its own ops and its unexpanded rules.
 
     Parameters
     ----------
@@ -114,7 +101,8 @@ class Scenario:
     b0 : numpy.ndarray
         Initial belief over states.
     ops : tuple of Op
-        Every lower-tier op in application order (rules, ops, rewards).
+        Lower-tier ops in application order: the ``ops:`` entries, then the ``rewards:``
+        (after :func:`compiler.pipeline.expand_scenario`, preceded by the rules' ops).
     labels : dict of str to Pattern
         Atomic propositions as state patterns.
     description : str
@@ -122,6 +110,9 @@ class Scenario:
         Where the document starts (for errors that belong to no single op).
     variable_locations : dict of str to Location
         Where each state variable was defined.
+    rules : YamlNode or None
+        The located ``rules:`` section, for the upper tier (None: no rules, or already
+        expanded).
     """
 
     path: str
@@ -135,6 +126,7 @@ class Scenario:
     description: str = ""
     location: Location = Location("<string>", 1, 1)
     variable_locations: dict[str, Location] = field(default_factory=dict)
+    rules: YamlNode | None = None
 
 
 def _discount(node: YamlNode | None, root: YamlNode) -> float:
@@ -159,8 +151,7 @@ def _variables_node(root: YamlNode) -> YamlNode:
     return node
 
 
-def _actions(root: YamlNode, path: str) -> FactoredSpace:
-    extra = rule_actions(root.get("rules"), path)
+def _actions(root: YamlNode, extra: Sequence[str]) -> FactoredSpace:
     node = root.get("actions")
     if node is None and not extra:
         raise root.error("the scenario needs 'actions'")
@@ -169,15 +160,18 @@ def _actions(root: YamlNode, path: str) -> FactoredSpace:
     return FactoredSpace.flat(names, "action")
 
 
-def scenario_from_node(root: YamlNode, path: str) -> Scenario:
-    """Check a parsed scenario document and build its :class:`Scenario`.
+def parse_scenario(root: YamlNode, path: str, rule_actions: Sequence[str] = ()) -> Scenario:
+    """Check a scenario document and build its :class:`Scenario` (rules left unexpanded).
 
     Parameters
     ----------
     root : YamlNode
         The document (see :mod:`compiler.yaml_lines`).
     path : str
-        The scenario file, handed to the upper tier and kept in the model's metadata.
+        The scenario file, kept for messages and the model's metadata.
+    rule_actions : sequence of str
+        Actions the ``rules:`` blocks create (:func:`compiler.upper.expand.rule_actions`); the
+        action space is the ``actions:`` list followed by those not listed yet.
 
     Returns
     -------
@@ -185,9 +179,12 @@ def scenario_from_node(root: YamlNode, path: str) -> Scenario:
 
     Examples
     --------
+    >>> from compiler.yaml_lines import parse_yaml
     >>> root = parse_yaml("name: n\\ndiscount: 1\\nvariables: {v: [a, b]}\\nactions: [go]")
-    >>> scenario_from_node(root, "<string>").spaces.states.names()
+    >>> parse_scenario(root, "<string>").spaces.states.names()
     ['a', 'b']
+    >>> parse_scenario(root, "<string>", rule_actions=["greet", "go"]).spaces.actions.names()
+    ['go', 'greet']
     """
     root.check_keys(TOP_LEVEL_KEYS, "the scenario")
     if "name" not in root:
@@ -203,14 +200,10 @@ def scenario_from_node(root: YamlNode, path: str) -> Scenario:
             raise root["sense"].error(f"sense must be 'reward' or 'cost', not '{sense}'")
     variables_node = _variables_node(root)
     states = parse_variables(variables_node, "variable")
-    actions = _actions(root, path)
+    actions = _actions(root, rule_actions)
     observations = parse_observations(root.get("observations"), states)
     spaces = ScenarioSpaces(states, actions, observations)
-    ops = [
-        *expand_rules(root.get("rules"), spaces, path),
-        *parse_ops(root.get("ops"), spaces),
-        *parse_rewards(root.get("rewards"), spaces),
-    ]
+    ops = [*parse_ops(root.get("ops"), spaces), *parse_rewards(root.get("rewards"), spaces)]
     description = root["description"].text if "description" in root else ""
     return Scenario(
         path=path,
@@ -224,105 +217,5 @@ def scenario_from_node(root: YamlNode, path: str) -> Scenario:
         description=description,
         location=root.location,
         variable_locations=variable_locations(variables_node),
+        rules=root.get("rules"),
     )
-
-
-def load_scenario(path: str | os.PathLike[str]) -> Scenario:
-    """Read and check a scenario file (no matrices are built yet).
-
-    Parameters
-    ----------
-    path : path-like
-
-    Returns
-    -------
-    Scenario
-
-    Raises
-    ------
-    ScenarioError
-        For a missing file, YAML syntax errors and every schema mistake.
-
-    Examples
-    --------
-    >>> load_scenario("no/such.yaml")
-    Traceback (most recent call last):
-    ...
-    compiler.errors.ScenarioError: no/such.yaml: error: no such file
-    """
-    filename = os.fspath(path)
-    return scenario_from_node(load_yaml(filename), filename)
-
-
-def compile_scenario(scenario: Scenario, *, check: bool = True) -> Model:
-    """Compile a checked scenario through the lower tier.
-
-    Parameters
-    ----------
-    scenario : Scenario
-    check : bool
-        Refuse rows of T or O that are not distributions and ``observed`` variables that O
-        does not reveal (:func:`~compiler.scenario.check.check_rows`,
-        :func:`~compiler.scenario.check.check_observed`).
-
-    Returns
-    -------
-    Model
-        With ``metadata["scenario"]`` set to the scenario's path.
-
-    Examples
-    --------
-    >>> s = scenario_from_node(parse_yaml(
-    ...     "name: n\\ndiscount: 0.5\\nvariables: {v: [a]}\\nactions: [go]\\n"
-    ...     "ops: [{function: set, table: O, params: {value: 1}}]"), "<string>")
-    >>> compile_scenario(s).T[0].toarray().tolist()
-    [[1.0]]
-    """
-    spaces = scenario.spaces
-    metadata = {"scenario": scenario.path}
-    if scenario.description:
-        metadata["description"] = scenario.description
-    model = compile_ops(
-        spaces.states,
-        spaces.actions,
-        spaces.observations,
-        list(scenario.ops),
-        b0=scenario.b0,
-        discount=scenario.discount,
-        labels=scenario.labels,
-        name=scenario.name,
-        sense=scenario.sense,
-        metadata=metadata,
-    )
-    if check:
-        check_rows(model, scenario.ops, scenario.location, atol=ROW_ATOL)
-        check_observed(model, scenario.variable_locations, scenario.location)
-    return model
-
-
-def compile_file(path: str | os.PathLike[str]) -> Model:
-    """Load, check and compile a scenario file (the ``.yaml`` reader of :mod:`compiler.io`).
-
-    Parameters
-    ----------
-    path : path-like
-
-    Returns
-    -------
-    Model
-
-    Examples
-    --------
-    >>> import tempfile, pathlib
-    >>> f = pathlib.Path(tempfile.mkdtemp()) / "one.yaml"
-    >>> _ = f.write_text("name: one\\ndiscount: 0.9\\nvariables: {v: [a]}\\nactions: [go]\\n"
-    ...                  "ops: [{function: set, table: O, params: {value: 1}}]\\n")
-    >>> compile_file(f).summary()["states"]
-    1
-    """
-    return compile_scenario(load_scenario(path))
-
-
-def compile_text(text: str, filename: str = "<string>") -> Model:
-    """Compile scenario YAML given as text (for tests and notebooks); see :func:`compile_file`."""
-    return compile_scenario(scenario_from_node(parse_yaml(text, filename), filename))

@@ -1,11 +1,11 @@
-"""Scenario sections that become lower-tier ops: ``ops:``, ``rewards:``, ``labels:``, ``rules:``.
+"""Scenario sections that become lower-tier ops: ``ops:``, ``rewards:``, ``labels:``.
 
 Each ``ops:`` entry maps one to one onto :class:`compiler.lower.build.Op` (``function``, ``table``,
 ``actions``, ``rows``, ``cols``, ``params``); its ``source`` is the entry's ``FILE:LINE:COL``.
 Patterns are checked against the spaces here, at the line that wrote them, so a misspelt
 value is reported with a did-you-mean hint before any matrix is built. A ``rewards:`` entry is
-shorthand for an ``add`` op on ``R`` (rewards superimpose, seed 002 IV.E). ``rules:`` are handed
-to the upper tier (:func:`expand_rules`).
+shorthand for an ``add`` op on ``R`` (rewards superimpose, seed 002 IV.E). The ``rules:`` section
+is left to the upper tier (:mod:`compiler.upper.expand`, called by :mod:`compiler.pipeline`).
 
 Examples
 --------
@@ -20,17 +20,15 @@ compiler.errors.ScenarioError: <string>:1:1: error: unknown value 'lefft' for va
 
 from __future__ import annotations
 
-import importlib
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from compiler.errors import Location, ScenarioError, did_you_mean
+from compiler.errors import ScenarioError, did_you_mean
 from compiler.ir.space import SEPARATOR, WILDCARD, FactoredSpace, Pattern, PatternError
 from compiler.lower.build import FUNCTIONS, Op
+from compiler.scenario.spaces import ScenarioSpaces
 from compiler.yaml_lines import YamlNode
 
 TABLES = ("T", "O", "R")
@@ -41,20 +39,6 @@ REWARD_KEYS = ("actions", "states", "value")
 PROBABILITY_PARAMS = ("value", "values", "probability")
 #: ``params`` key of an effect relative to the from-state (see compiler.lower.build).
 EFFECT_PARAM = "effect"
-
-
-@dataclass(frozen=True)
-class ScenarioSpaces:
-    """The spaces a scenario defines, handed to the upper tier's :func:`expand_rules`.
-
-    Parameters
-    ----------
-    states, actions, observations : FactoredSpace
-    """
-
-    states: FactoredSpace
-    actions: FactoredSpace
-    observations: FactoredSpace
 
 
 def _pattern_error(node: YamlNode, exc: PatternError, what: str) -> ScenarioError:
@@ -334,66 +318,3 @@ def parse_labels(node: YamlNode | None, states: FactoredSpace) -> dict[str, Patt
             )
         labels[name] = parse_pattern(pattern, states, f"label '{name}'")
     return labels
-
-
-def _upper_tier(node: YamlNode) -> Any:
-    try:
-        return importlib.import_module("compiler.upper.expand")
-    except ModuleNotFoundError as exc:
-        if exc.name != "compiler.upper.expand":
-            raise
-        raise node.error(
-            "this scenario has 'rules:' but the upper tier (compiler.upper.expand) is not installed",
-            "write the model with 'ops:' instead, or install the full pomdpc",
-        ) from None
-
-
-def rule_actions(node: YamlNode | None, path: str) -> list[str]:
-    """Actions the rules create, from the upper tier's optional ``rule_actions`` hook.
-
-    The upper tier may define ``compiler.upper.expand.rule_actions(rules, scenario_path) ->
-    list[str]``; the scenario's action space is its ``actions:`` list followed by these names
-    (names already listed are not repeated).
-    """
-    if node is None:
-        return []
-    hook = getattr(_upper_tier(node), "rule_actions", None)
-    return list(hook(node, path)) if hook is not None else []
-
-
-def expand_rules(node: YamlNode | None, spaces: ScenarioSpaces, path: str) -> list[Op]:
-    """Ops from the ``rules:`` section, by ``compiler.upper.expand.expand_rules``.
-
-    The hook's signature is ``expand_rules(rules: YamlNode, spaces: ScenarioSpaces,
-    scenario_path: str) -> list[Op]``: ``rules`` is the located ``rules:`` node (see
-    :mod:`compiler.yaml_lines`; raise ``node.error(...)`` for mistakes), ``spaces`` the
-    scenario's state, action and observation spaces. Each returned Op should carry a
-    ``source`` (the rule's location) and an ``origin`` (rule, instance, ancestors).
-    """
-    if node is None:
-        return []
-    hook = getattr(_upper_tier(node), "expand_rules", None)
-    if hook is None:
-        raise node.error("the upper tier (compiler.upper.expand) has no expand_rules()")
-    return list(hook(node, spaces, path))
-
-
-def op_location(op: Op, fallback: Location) -> Location:
-    """Where an op was written (its ``source``), or ``fallback`` for ops made in code."""
-    return op.source if op.source is not None else fallback
-
-
-def describe_op(op: Op) -> str:
-    """One line naming an op: ``set T[listen] rows=* cols=* {'value': 1.0}``."""
-    parts = [f"{op.function} {op.table}[{_show(op.actions)}]", f"rows={_show(op.rows)}"]
-    if op.table != "R":
-        parts.append(f"cols={_show(op.cols)}")
-    if op.params:
-        parts.append(str(dict(op.params)))
-    return " ".join(parts)
-
-
-def _show(pattern: Pattern) -> str:
-    if isinstance(pattern, Mapping):
-        return "{" + ", ".join(f"{k}: {v}" for k, v in pattern.items()) + "}"
-    return str(pattern)

@@ -1,5 +1,7 @@
 """Scenario sections that define spaces: variables, actions, observations, initial belief.
 
+:class:`ScenarioSpaces` holds the three spaces that ops, rewards, labels and rules select from.
+
 Each function reads one located YAML section (:class:`~compiler.yaml_lines.YamlNode`) and
 returns IR objects, raising :class:`~compiler.errors.ScenarioError` at the offending node for
 empty spaces, duplicate or malformed names, unknown values and beliefs that are not
@@ -19,6 +21,7 @@ Examples
 from __future__ import annotations
 
 import functools
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -32,6 +35,26 @@ VARIABLE_KEYS = ("name", "values", "observed", "description")
 VARIABLE_ENTRY_KEYS = ("values", "observed", "description")
 #: Tolerance on the sum of an initial-belief marginal.
 BELIEF_ATOL = 1e-9
+
+
+@dataclass(frozen=True)
+class ScenarioSpaces:
+    """The spaces a scenario defines, which its ops and the upper tier's rules select from.
+
+    Parameters
+    ----------
+    states, actions, observations : FactoredSpace
+
+    Examples
+    --------
+    >>> S = FactoredSpace.flat(["l", "r"])
+    >>> ScenarioSpaces(S, FactoredSpace.flat(["go"], "action"), S).actions.names()
+    ['go']
+    """
+
+    states: FactoredSpace
+    actions: FactoredSpace
+    observations: FactoredSpace
 
 
 def parse_name(node: YamlNode, what: str, context: str = "") -> str:

@@ -1,4 +1,4 @@
-"""Assertions for users' own tests of compiled models ("validate compiled matrices in tests").
+"""Assertions for users' own tests of compiled models (re-exported by :mod:`compiler.testing`).
 
 Every function takes states, actions and observations by **name** and fails with an
 ``AssertionError`` whose message names the entry and lists the ops that wrote it (scenario
@@ -34,9 +34,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from compiler.ir.check import DEFAULT_ATOL, Diagnostic, check_model, errors, format_diagnostics
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, PatternError
-from compiler.ir.check import DEFAULT_ATOL, check_model, errors, format_diagnostics
+from compiler.lower.build import format_trace, trace_entry
+from compiler.pipeline import compile_file
 from compiler.scenario.check import explain_rows
 
 __all__ = ["assert_entry", "assert_stochastic", "assert_valid", "entry_value"]
@@ -108,7 +110,7 @@ def assert_stochastic(model: Model, atol: float = DEFAULT_ATOL) -> None:
     _fail_on(found, model)
 
 
-def _fail_on(found: list, model: Model) -> None:  # noqa: ANN001 - list of Diagnostic
+def _fail_on(found: list[Diagnostic], model: Model) -> None:
     __tracebackhide__ = True
     if found:
         noun = "problem" if len(found) == 1 else "problems"
@@ -246,8 +248,6 @@ def _index(space: FactoredSpace, name: str | int, what: str) -> int:
 
 
 def _history(model: Model, table: str, names: tuple) -> str:  # noqa: ANN001
-    from compiler.lower.build import format_trace, trace_entry
-
     traced = _with_provenance(model)
     if not traced.provenance:
         return "(the model carries no lower-tier provenance: it was not compiled by pomdpc)"
@@ -265,8 +265,6 @@ def _with_provenance(model: Model) -> Model:
         return model
     scenario = model.metadata.get("scenario")
     if scenario and Path(scenario).is_file():
-        from compiler.scenario.document import compile_file
-
         return compile_file(scenario)
     return model
 

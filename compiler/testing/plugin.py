@@ -12,7 +12,9 @@ for the rest of the session: treat it as read-only. A relative path is looked up
 current directory, then from pytest's root directory. A scenario error fails the test that
 asked for the model with the ``FILE:LINE:COL: error: ...`` message, not a traceback.
 
-This module imports nothing heavy at pytest start-up; the compiler is imported on first use.
+pytest loads this plugin in every session of the environment, so at start-up it imports only
+the light :mod:`compiler` package (the IR and the errors); the readers and the pipeline
+(:mod:`compiler.io`) are imported when a test first asks for a model.
 """
 
 from __future__ import annotations
@@ -23,6 +25,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import pytest
+
+from compiler.errors import PomdpcError
 
 if TYPE_CHECKING:  # pragma: no cover
     from compiler.ir.model import Model
@@ -49,8 +53,7 @@ def resolve_model_path(path: str | os.PathLike[str], rootdir: Path) -> Path:
 @pytest.fixture(scope="session")
 def pomdpc_compile(request: pytest.FixtureRequest) -> Compile:
     """Factory compiling (or loading) a model once per session: ``pomdpc_compile(path)``."""
-    from compiler.errors import PomdpcError
-    from compiler.io import load_model
+    from compiler.io import load_model  # on first use: see the module docstring
 
     cache: dict[Path, Model] = {}
     rootdir = Path(request.config.rootpath)

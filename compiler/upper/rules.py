@@ -41,6 +41,7 @@ from typing import Any
 from compiler.errors import Location, ScenarioError
 from compiler.ir.space import WILDCARD
 from compiler.yaml_lines import YamlNode
+from ontology import ResolvedInstance
 
 #: Tuple positions after the block, in order.
 ROLES = ("location", "object", "peer", "condition", "target")
@@ -52,6 +53,8 @@ ROLE_CLASSES = {
     "peer": "Peer",
     "target": "Location",
 }
+#: Roles whose argument is an instance (the condition is a pattern).
+INSTANCE_ROLES = ("location", "object", "peer", "target")
 SECTION_KEYS = ("apply", "instances", "ontology")
 
 
@@ -184,3 +187,25 @@ def _show(value: Any) -> str:
 def rule_error(rule: Rule, role: str, message: str, hint: str | None = None) -> ScenarioError:
     """A ScenarioError located at one argument of a rule."""
     return ScenarioError(message, rule.argument_locations.get(role, rule.location), hint)
+
+
+def rule_position(role: str) -> int:
+    """The 1-based tuple position of a rule role (see the table above).
+
+    Examples
+    --------
+    >>> rule_position("block"), rule_position("peer")
+    (1, 4)
+    """
+    return 1 if role == "block" else 2 + ROLES.index(role)
+
+
+def block_error(
+    rule: Rule, block: ResolvedInstance, message: str, hint: str | None = None
+) -> ScenarioError:
+    """A ScenarioError at ``rule`` naming the rule and its block: ``rule [...]: block 'X' ...``."""
+    return ScenarioError(
+        f"rule {rule.text}: block '{block.name}' (class {block.cls}): {message}",
+        rule.location,
+        hint or None,
+    )

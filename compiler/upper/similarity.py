@@ -32,7 +32,10 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import jellyfish
 import numpy as np
+
+from compiler.yaml_lines import load_yaml
 
 #: Metric kinds a perception block may name in a template (``{kind: {...}}``).
 METRIC_KINDS = ("speech", "activity", "accuracy", "constant", "matrix")
@@ -50,8 +53,6 @@ def phonetic_code(text: str) -> str:
     >>> phonetic_code("hello robot")
     'HLRBT'
     """
-    import jellyfish
-
     return "".join(jellyfish.metaphone(word) for word in text.split())
 
 
@@ -78,8 +79,6 @@ def phonetic_distance(a: str, b: str) -> float:
     >>> bool(near < far)
     True
     """
-    import jellyfish
-
     code_a, code_b = phonetic_code(a), phonetic_code(b)
     longest = max(len(code_a), len(code_b))
     if longest == 0:
@@ -375,8 +374,6 @@ def load_confusion_table(path: Path) -> dict[str, dict[str, float]]:
     >>> table["DestLeft"]["DestRight"]
     25
     """
-    from compiler.yaml_lines import load_yaml
-
     data = load_yaml(path).to_python()
     if not isinstance(data, dict) or not all(isinstance(r, dict) for r in data.values()):
         raise MetricError(f"{path}: a confusion table maps utterances to {{utterance: count}}")

@@ -57,7 +57,7 @@ def test_compile_then_info_json(compiled, capsys):
 
 def test_compiled_files_hold_the_scenario(compiled):
     outdir, _ = compiled
-    from compiler.scenario.document import compile_file
+    from compiler.pipeline import compile_file
 
     reference = compile_file(TIGER)
     assert load_model(outdir / "tiger.npz").allclose(reference)
@@ -147,24 +147,24 @@ def test_explain_a_reward_and_a_whole_row(capsys):
 
 
 def test_explain_upper_tier_origin_is_shown(monkeypatch, tmp_path, capsys):
-    import sys
-    import types
-
+    from compiler import pipeline
     from compiler.lower.build import Op
 
-    upper = types.ModuleType("compiler.upper.expand")
-    upper.expand_rules = lambda rules, spaces, path: [
-        Op(
-            "set",
-            "R",
-            "*",
-            "*",
-            params={"value": 2.0},
-            source=rules.location,
-            origin={"rule": 0, "instance": "Greet0", "parameters": {"value": "Introduction"}},
-        )
-    ]
-    monkeypatch.setitem(sys.modules, "compiler.upper.expand", upper)
+    def fake_expansion(rules, spaces, path):
+        return [
+            Op(
+                "set",
+                "R",
+                "*",
+                "*",
+                params={"value": 2.0},
+                source=rules.location,
+                origin={"rule": 0, "instance": "Greet0", "parameters": {"value": "Introduction"}},
+            )
+        ]
+
+    monkeypatch.setattr(pipeline, "expand_rules", fake_expansion)
+    monkeypatch.setattr(pipeline, "rule_actions", lambda rules, path: [])
     scenario = tmp_path / "r.yaml"
     scenario.write_text(
         "name: r\ndiscount: 0.9\nvariables: {v: [a]}\nactions: [go]\n"

@@ -1,8 +1,6 @@
 """Scenario loading and compiling: the schema's sections, the bundled scenarios, the tiger."""
 
 import re
-import sys
-import types
 
 import numpy as np
 import pytest
@@ -10,11 +8,12 @@ import yaml
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from compiler import pipeline
 from compiler.errors import ScenarioError
-from compiler.ir.space import FactoredSpace, Variable
 from compiler.ir.check import check_model, errors
+from compiler.ir.space import FactoredSpace, Variable
 from compiler.lower.build import Op
-from compiler.scenario.document import compile_file, compile_text, load_scenario, scenario_from_node
+from compiler.pipeline import compile_file, compile_text, load_scenario, scenario_from_node
 from compiler.scenario.ops import parse_pattern
 from compiler.yaml_lines import parse_yaml
 from tests.conftest import BENCHMARK_MODELS, PROJECT, needs_shared
@@ -181,12 +180,6 @@ def test_explicit_observation_variables():
 RULES = ONE_VARIABLE + O_EVERYWHERE + "rules:\n  - [Greet0, a]\n"
 
 
-def test_rules_without_the_upper_tier_are_a_located_error(monkeypatch):
-    monkeypatch.setitem(sys.modules, "compiler.upper.expand", None)
-    message = located_error(RULES)
-    assert message.startswith("s.yaml:7:3: error: this scenario has 'rules:' but the upper tier")
-
-
 def test_rules_are_expanded_by_the_upper_tier_before_the_ops(monkeypatch):
     calls = []
 
@@ -205,10 +198,8 @@ def test_rules_are_expanded_by_the_upper_tier_before_the_ops(monkeypatch):
             )
         ]
 
-    upper = types.ModuleType("compiler.upper.expand")
-    upper.expand_rules = expand_rules
-    upper.rule_actions = lambda rules, path: ["greet"]
-    monkeypatch.setitem(sys.modules, "compiler.upper.expand", upper)
+    monkeypatch.setattr(pipeline, "expand_rules", expand_rules)
+    monkeypatch.setattr(pipeline, "rule_actions", lambda rules, path: ["greet"])
     m = compile_text(RULES, "s.yaml")
     assert calls == [([["Greet0", "a"]], ["go", "greet"], "s.yaml")]
     assert m.R[0, m.actions.index("greet")] == 7.0

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 
 from compiler.cli import main
 from compiler.errors import PomdpcError, ScenarioError
-from compiler.scenario.document import compile_text, load_scenario
+from compiler.pipeline import compile_text, load_scenario
 
 BAD = Path(__file__).resolve().parents[2] / "data" / "bad_scenarios"
 CASES = sorted(BAD.glob("*.yaml"))
@@ -48,7 +48,7 @@ def test_compile_reports_exact_error(path, tmp_path, capsys):
 
 @pytest.mark.parametrize("path", CASES, ids=[p.stem for p in CASES])
 def test_library_raises_located_scenario_error(path):
-    from compiler.scenario.document import compile_scenario
+    from compiler.pipeline import compile_scenario
 
     with pytest.raises(ScenarioError) as info:
         compile_scenario(load_scenario(path))

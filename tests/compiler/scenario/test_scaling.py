@@ -5,7 +5,7 @@ import importlib.util
 import yaml
 
 from compiler.ir.check import check_model, errors
-from compiler.scenario.document import compile_text
+from compiler.pipeline import compile_text
 from tests.conftest import PROJECT
 
 

@@ -5,8 +5,8 @@ import pytest
 
 from compiler.ir.space import FactoredSpace, Variable
 from compiler.lower.build import compile_ops, trace_entry
-from compiler.scenario.document import compile_text
-from compiler.scenario.ops import ScenarioSpaces
+from compiler.pipeline import compile_text
+from compiler.scenario.spaces import ScenarioSpaces
 from compiler.upper import expand as upper
 from compiler.yaml_lines import parse_yaml
 from ontology import load_knowledge_base

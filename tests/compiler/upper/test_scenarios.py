@@ -9,7 +9,7 @@ from compiler.cli import main
 from compiler.errors import ScenarioError
 from compiler.ir.check import check_model
 from compiler.lower.build import trace_entry
-from compiler.scenario.document import compile_file, compile_text
+from compiler.pipeline import compile_file, compile_text
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "scenarios"
 WAITER = SCENARIOS / "waiter.yaml"
