@@ -8,7 +8,7 @@ wildcards. Here one call is an :class:`Op`; ``actions``, ``rows`` and ``cols`` a
 factored pattern across every value of the other variables (modalities). The functions are
 documented in :mod:`compiler.lower.functions` and docs/lower-tier.md.
 
-Superimposition rule (how ops combine; tested in tests/compiler/test_lower_superimposition.py)
+Superimposition rule (how ops combine; tested in tests/compiler/lower/test_superimposition.py)
 -----------------------------------------------------------------------------------------------
 1. **Start.** Before any op, every action's ``T[a]`` is the identity: the *frame axiom*,
    every variable keeps its value unless an op says otherwise. Every ``O[a]`` is empty
@@ -30,11 +30,16 @@ Superimposition rule (how ops combine; tested in tests/compiler/test_lower_super
 5. **Rewards.** With ``sense="cost"`` the R ops write costs and the model stores
    ``R = -cost`` (the :class:`~compiler.ir.model.Model` convention).
 
-Modules: :mod:`~compiler.lower.op` (:class:`Op`), :mod:`~compiler.lower.functions` (what each
-function does), :mod:`~compiler.lower.call` (parameter parsing, effects, per-variable
-matrices), :mod:`~compiler.lower.engine` (ops applied in order), :mod:`~compiler.lower.table`
-(the sparse matrices being built), :mod:`~compiler.lower.trace` (tracing); import everything
-from this module.
+Modules, in the order one op parameter travels from YAML to the CSR arrays:
+:mod:`~compiler.lower.op` (:class:`Op`, the function signatures and :func:`check_op`, the one
+check of an op, parsing its ``effect``), :mod:`~compiler.lower.engine` (ops applied in order),
+:mod:`~compiler.lower.call` (the context a function runs in: selected rows and columns, scalar
+parameters and value blocks), :mod:`~compiler.lower.functions` (the registry) with
+:mod:`~compiler.lower.entries`, :mod:`~compiler.lower.rows` and :mod:`~compiler.lower.mass`
+(what each function does), :mod:`~compiler.lower.effects` (effects applied to indices,
+per-variable matrices and their row-wise product), :mod:`~compiler.lower.table` (the sparse
+matrices being built), :mod:`~compiler.lower.trace` (tracing); import the entry points from
+:mod:`compiler.lower`.
 
 Provenance: every op leaves one JSON-ready record in ``Model.provenance`` (its fields,
 source ``FILE:LINE:COL``, upper-tier origin, the action names it applied to and the number
@@ -289,6 +294,3 @@ def _read(what: str, read: Callable[[], Any]) -> Any:
 def _is_mask(value: Any, states: FactoredSpace) -> bool:
     array = np.asarray(value) if not isinstance(value, str | Mapping) else None
     return array is not None and array.dtype == bool and array.size == states.size
-
-
-# -- tracing ---------------------------------------------------------------------------------

@@ -1,40 +1,32 @@
 """The context one lower-tier function sees while it is applied to one action's table.
 
-:class:`OpCall` bundles the op, the action, the selected rows and the table being edited, and
-turns every mistake in an op's parameters into a :class:`~compiler.errors.ScenarioError`
-located at the scenario line that produced the op. Parameter parsing shared by several
-functions (scalars, value blocks, effects, per-variable matrices) lives here too.
+:class:`OpCall` bundles the op, the action, the selected rows and the table being edited, reads
+the op's scalar parameters and value blocks, and turns every mistake in them into a
+:class:`~compiler.errors.ScenarioError` located at the scenario line that produced the op.
 
 Examples
 --------
->>> from compiler.ir.space import FactoredSpace, Variable
->>> S = FactoredSpace([Variable("nav", ("A", "B")), Variable("dialog", ("Facing", "Greeted"))])
->>> effect = parse_effect(S, {"dialog": "Greeted"}, lambda msg, hint=None: None)
->>> apply_effect(S, np.array([0, 2]), effect).tolist()    # A|Facing -> A|Greeted, B|...
-[1, 3]
+>>> from compiler.errors import Location
+>>> print(op_error(Op("set", "T", source=Location("tiger.yaml", 7, 5)), 0, "no value"))
+tiger.yaml:7:5: error: op #0 (set T): no value
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, NoReturn
+from typing import Any, NoReturn
 
 import numpy as np
-import scipy.sparse as sp
 
 from compiler.errors import ScenarioError, did_you_mean
-from compiler.ir.space import WILDCARD, FactoredSpace, PatternError, Variable
-from compiler.lower.table import SparseTable, ragged_arange
-
-if TYPE_CHECKING:  # pragma: no cover
-    from compiler.lower.build import Op
+from compiler.ir.space import WILDCARD, FactoredSpace, PatternError
+from compiler.lower.op import Op
+from compiler.lower.table import SparseTable
 
 #: Refuse ops that would enumerate more target entries than this (a typo like ``cols: "*"``
 #: on a 10^5-state ``set`` would otherwise try to write 10^10 entries).
 MAX_ENUMERATED_ENTRIES = 20_000_000
-
-Fail = Callable[..., NoReturn]
 
 
 @dataclass
@@ -110,13 +102,7 @@ class OpCall:
     def col_mask(self) -> np.ndarray | None:
         """Boolean mask of the selected columns, ``None`` when every column is selected."""
         space = self.col_space
-        if space is None:
-            if not _is_wildcard(self.op.cols):
-                self.fail(
-                    "R ops select states with 'rows' and actions with 'actions'; 'cols' must be '*'"
-                )
-            return None
-        if _is_wildcard(self.op.cols):
+        if space is None or _is_wildcard(self.op.cols):  # R has no columns (check_op)
             return None
         return self.select(space, self.op.cols, "cols")
 
@@ -124,10 +110,13 @@ class OpCall:
         """Sorted selected column indices (``[0]`` for ``R``)."""
         space = self.col_space
         if space is None:
-            self.col_mask()
             return np.zeros(1, dtype=np.int64)
         mask = self.col_mask()
         return np.arange(space.size, dtype=np.int64) if mask is None else np.flatnonzero(mask)
+
+    def selected_positions(self) -> np.ndarray:
+        """Positions in ``store`` of the stored entries in the selected rows and columns."""
+        return self.store.positions(self.rows, self.col_mask())
 
     def select(self, space: FactoredSpace, pattern: Any, what: str) -> np.ndarray:
         """Boolean mask of ``pattern`` over ``space``, errors located at the op."""
@@ -214,7 +203,6 @@ def op_label(op: Op, index: int) -> str:
 
     Examples
     --------
-    >>> from compiler.lower.build import Op
     >>> op_label(Op("set", "T"), 3)
     'op #3 (set T)'
     """
@@ -228,189 +216,3 @@ def op_error(op: Op, index: int, message: str, hint: str | None = None) -> Scena
 
 def _is_wildcard(pattern: Any) -> bool:
     return isinstance(pattern, str) and pattern == WILDCARD
-
-
-# -- effects relative to the from-state ("apply across the other modalities") ----------------
-#: One parsed effect component: (variable position, kind, argument), kind "value" or "shift".
-EffectPart = tuple[int, str, int]
-
-
-def parse_effect(space: FactoredSpace, spec: Any, fail: Fail) -> list[EffectPart]:
-    """Parse ``{variable: value | {"shift": k}}`` into effect parts over ``space``.
-
-    Variables not named keep their value (the frame axiom). ``{"shift": k}`` moves an
-    ordered variable ``k`` values along, clipped at both ends.
-    """
-    if not isinstance(spec, Mapping):
-        fail("parameter 'effect' must map variables to values, e.g. {dialog: Greeted}")
-    parts: list[EffectPart] = []
-    for name, target in spec.items():
-        try:
-            position = space.position(str(name))
-            variable = space.variables[position]
-            if isinstance(target, Mapping):
-                if set(target) != {"shift"}:
-                    fail(f"effect on '{name}': expected a value or {{shift: k}}, got {target!r}")
-                shift = target["shift"]
-                if isinstance(shift, bool) or not isinstance(shift, int | np.integer):
-                    fail(f"effect on '{name}': shift must be an integer, not {shift!r}")
-                parts.append((position, "shift", int(shift)))
-            else:
-                parts.append((position, "value", variable.index(target)))
-        except PatternError as exc:
-            fail(f"effect: {exc.message}", exc.hint or None)
-    return parts
-
-
-def apply_effect(space: FactoredSpace, indices: np.ndarray, parts: list[EffectPart]) -> np.ndarray:
-    """Flat indices of ``indices`` with the effect applied to their variables."""
-    if not parts:
-        return np.asarray(indices, dtype=np.int64)
-    digits = space.decode(np.asarray(indices, dtype=np.int64))
-    for position, kind, argument in parts:
-        if kind == "value":
-            digits[:, position] = argument
-        else:
-            top = space.sizes[position] - 1
-            digits[:, position] = np.clip(digits[:, position] + argument, 0, top)
-    return np.asarray(space.encode(digits), dtype=np.int64).reshape(-1)
-
-
-# -- per-variable matrices (product factors, similarity metrics) -----------------------------
-def variable_matrix(
-    spec: Any, rows: Variable, cols: Variable, fail: Fail, what: str, *, normalize_kernels: bool
-) -> sp.csr_matrix:
-    """Read a ``|rows| x |cols|`` non-negative matrix given per variable value.
-
-    Accepted forms: ``"identity"``, ``"uniform"``, ``{"gaussian": sigma, "cutoff": c}``
-    (over value indices, ``exp(-(i-j)^2 / 2 sigma^2)``, zero beyond ``c`` sigmas, default 3;
-    a row whose window holds no value index is all zero), a nested list, or
-    ``{row_value: {col_value: x}}`` / ``{row_value: [x, ...]}`` (missing entries are 0).
-    ``"uniform"`` and ``gaussian`` rows are normalised when ``normalize_kernels``.
-
-    Examples
-    --------
-    >>> door = Variable("door", ("open", "closed"))
-    >>> spec = {"open": {"open": 0.9, "closed": 0.1}, "closed": [0.0, 1.0]}
-    >>> variable_matrix(spec, door, door, None, "factor", normalize_kernels=True).toarray()
-    array([[0.9, 0.1],
-           [0. , 1. ]])
-    """
-    shape = (rows.size, cols.size)
-    if isinstance(spec, str):
-        if spec == "identity":
-            if rows.size != cols.size:
-                fail(f"{what}: 'identity' needs equal sizes, got {rows.size} and {cols.size}")
-            return sp.identity(rows.size, format="csr")
-        if spec == "uniform":
-            return sp.csr_matrix(np.full(shape, 1.0 / cols.size if normalize_kernels else 1.0))
-        fail(f"{what}: unknown matrix '{spec}'", did_you_mean(spec, ["identity", "uniform"]))
-    if isinstance(spec, Mapping) and "gaussian" in spec:
-        unknown = set(spec) - {"gaussian", "cutoff"}
-        if unknown:
-            fail(
-                f"{what}: unknown key '{sorted(unknown)[0]}' in a gaussian matrix",
-                "expected {gaussian: SIGMA, cutoff: SIGMAS}",
-            )
-        sigma = _finite(spec["gaussian"], fail, what)
-        cutoff = _finite(spec.get("cutoff", 3.0), fail, what)
-        if sigma <= 0 or cutoff <= 0:
-            fail(f"{what}: gaussian sigma and cutoff must be positive")
-        i, j = np.meshgrid(np.arange(rows.size), np.arange(cols.size), indexing="ij")
-        dense = np.exp(-((i - j) ** 2) / (2.0 * sigma**2))
-        dense[np.abs(i - j) > cutoff * sigma] = 0.0
-        if normalize_kernels:
-            dense /= dense.sum(axis=1, keepdims=True)
-        return sp.csr_matrix(dense)
-    if isinstance(spec, Mapping):
-        dense = np.zeros(shape)
-        for row_value, row_spec in spec.items():
-            try:
-                r = rows.index(row_value)
-                if isinstance(row_spec, Mapping):
-                    for col_value, x in row_spec.items():
-                        dense[r, cols.index(col_value)] = _finite(x, fail, what)
-                else:
-                    dense[r] = _array(row_spec, (cols.size,), fail, what)
-            except PatternError as exc:
-                fail(f"{what}: {exc.message}", exc.hint or None)
-    else:
-        dense = _array(spec, shape, fail, what)
-    if (dense < 0).any():
-        fail(f"{what}: entries must be non-negative")
-    return sp.csr_matrix(dense)
-
-
-def _finite(x: Any, fail: Fail, what: str) -> float:
-    try:
-        value = float(x)
-    except (TypeError, ValueError):
-        fail(f"{what}: {x!r} is not a number")
-    if not np.isfinite(value):
-        fail(f"{what}: {x!r} is not finite")
-    return value
-
-
-def _array(spec: Any, shape: tuple[int, ...], fail: Fail, what: str) -> np.ndarray:
-    try:
-        array = np.asarray(spec, dtype=np.float64)
-    except (TypeError, ValueError):
-        fail(f"{what}: expected a matrix of numbers of shape {shape}")
-    if array.shape != shape:
-        fail(f"{what}: expected shape {shape}, got {array.shape}")
-    if not np.all(np.isfinite(array)):
-        fail(f"{what}: contains a non-finite number")
-    return array
-
-
-def rowwise_product(
-    rows: np.ndarray,
-    factors: list[tuple[np.ndarray, sp.csr_matrix]],
-    limit: Callable[[int], None] | None = None,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Row-wise Kronecker product of per-variable factors, for the given rows only.
-
-    Each factor is ``(digits, F)``: ``digits[i]`` picks the row of ``F`` used for
-    ``rows[i]`` (the value of the factor's parent variable in that state). Row ``rows[i]``
-    of the result is ``kron(F1[digits1[i]], F2[digits2[i]], ...)``: the column index is
-    mixed-radix over the factors in order (last fastest), matching
-    :class:`~compiler.ir.space.FactoredSpace`. ``limit(n)`` is called with the number of
-    entries before any is generated (it may raise).
-
-    Returns
-    -------
-    (rows, cols, values) : numpy.ndarray
-        COO entries sorted by row then column; only non-zeros are generated.
-
-    Examples
-    --------
-    >>> F = sp.csr_matrix(np.array([[0.5, 0.5], [0.0, 1.0]]))
-    >>> r, c, v = rowwise_product(np.array([7]), [(np.array([0]), F), (np.array([1]), F)])
-    >>> r.tolist(), c.tolist(), v.tolist()
-    ([7, 7], [1, 3], [0.5, 0.5])
-    """
-    rows = np.asarray(rows, dtype=np.int64)
-    if limit is not None:
-        per_row = np.ones(rows.size)
-        for digits, factor in factors:
-            per_row *= np.diff(sp.csr_matrix(factor).indptr)[np.asarray(digits, dtype=np.int64)]
-        limit(int(per_row.sum()))
-    origin = np.arange(rows.size, dtype=np.int64)
-    out_cols = np.zeros(rows.size, dtype=np.int64)
-    out_vals = np.ones(rows.size)
-    for digits, factor in factors:
-        factor = sp.csr_matrix(factor)
-        factor.sum_duplicates()
-        factor.sort_indices()
-        chosen = np.asarray(digits, dtype=np.int64)[origin]
-        starts = factor.indptr[chosen]
-        counts = factor.indptr[chosen + 1] - starts
-        if counts.size and counts.min() == 1 == counts.max():  # e.g. identity: no fan-out
-            out_cols = out_cols * factor.shape[1] + factor.indices[starts]
-            out_vals = out_vals * factor.data[starts]
-            continue
-        picked = ragged_arange(starts, counts)
-        origin = np.repeat(origin, counts)
-        out_cols = np.repeat(out_cols, counts) * factor.shape[1] + factor.indices[picked]
-        out_vals = np.repeat(out_vals, counts) * factor.data[picked]
-    return rows[origin], out_cols, out_vals

@@ -1,8 +1,9 @@
 """The engine behind :func:`compiler.lower.build.apply_ops`: ops applied in order to sparse tables.
 
 One :class:`~compiler.lower.table.SparseTable` per (table, action) holds the matrix being
-built; :class:`Engine` checks each op, selects its actions and rows and calls its function
-(:data:`compiler.lower.functions.FUNCTIONS`) once per selected action. With ``row_filter``
+built; :class:`Engine` checks each op (:func:`compiler.lower.op.check_op`), selects its actions
+and rows and calls its function (:data:`compiler.lower.functions.FUNCTIONS`) once per selected
+action. With ``row_filter``
 only those rows are computed (every function is row-local), which is how
 :func:`compiler.lower.build.trace_entry` replays one row cheaply; ``watch`` sees every write.
 
@@ -21,17 +22,16 @@ Examples
 from __future__ import annotations
 
 import functools
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from compiler.errors import did_you_mean
 from compiler.ir.space import FactoredSpace, PatternError
 from compiler.lower.call import OpCall, op_error
 from compiler.lower.functions import FUNCTIONS
-from compiler.lower.op import TABLES, Op
+from compiler.lower.op import Op, OpError, check_op
 from compiler.lower.table import SparseTable
 
 
@@ -86,7 +86,20 @@ class Engine:
         return self.tables[key]
 
     def apply(self, op: Op, index: int) -> dict[str, Any]:
-        _check_op(op, index)
+        """Check op number ``index`` and apply it to every action it selects; its record.
+
+        Raises
+        ------
+        ScenarioError
+            For a mistake in the op, naming it and located at ``op.source``.
+        """
+        try:
+            check_op(op, self.states, self.observations)
+            return self._apply(op, index)
+        except OpError as exc:  # from check_op, or from an effect the function reads
+            raise op_error(op, index, exc.message, exc.hint) from None
+
+    def _apply(self, op: Op, index: int) -> dict[str, Any]:
         action_ids = self._select(self.actions, op.actions, op, index, "actions")
         rows = self._select(self.states, op.rows, op, index, "rows")
         selected, subset = rows.size, None
@@ -158,29 +171,3 @@ def _action_names(actions: FactoredSpace, ids: np.ndarray) -> list[str] | dict[s
     if ids.size <= 32:
         return [actions.name(int(a)) for a in ids]
     return {"count": int(ids.size)}
-
-
-def _check_op(op: Op, index: int) -> None:
-    if op.function not in FUNCTIONS:
-        raise op_error(
-            op, index, f"unknown function '{op.function}'", did_you_mean(op.function, FUNCTIONS)
-        )
-    spec = FUNCTIONS[op.function]
-    if op.table not in TABLES:
-        raise op_error(op, index, f"unknown table '{op.table}'", "expected 'T', 'O' or 'R'")
-    if op.table not in spec.tables:
-        tables = ", ".join(spec.tables)
-        raise op_error(
-            op, index, f"'{op.function}' cannot edit table {op.table}", f"it works on {tables}"
-        )
-    if not isinstance(op.params, Mapping):
-        raise op_error(op, index, "params must be a mapping")
-    for name in op.params:
-        if name not in spec.params:
-            allowed = sorted(spec.params) or ["(none)"]
-            raise op_error(
-                op,
-                index,
-                f"unknown parameter '{name}' for '{op.function}'",
-                did_you_mean(str(name), allowed),
-            )

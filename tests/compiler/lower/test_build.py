@@ -265,7 +265,7 @@ def test_provenance_records_footprint_and_source():
         ),
         (Op("set", "T", rows={"humna": "Facing"}, params={"value": 1}), "unknown variable 'humna'"),
         (Op("set", "T", params={"value": "high"}), "'value' must be a number"),
-        (Op("set", "T", params={"value": float("nan")}), "'value' must be finite"),
+        (Op("set", "T", params={"value": float("nan")}), "params.value is NaN"),
         (Op("set", "T", params={"value": 1, "values": [1]}), "exactly one of 'value'"),
         (
             Op("set", "T", rows="Region1|Facing", params={"values": [1, 2]}),

@@ -1,4 +1,4 @@
-# error: 7:15: unknown lower-tier function 'sett' (did you mean 'set'?)
+# error: 7:15: unknown function 'sett' (did you mean 'set'?)
 name: tiger
 discount: 0.95
 variables: {tiger: [left, right]}

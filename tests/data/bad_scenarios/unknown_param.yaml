@@ -1,4 +1,4 @@
-# error: 9:14: unknown key 'valeu' in the params of 'set' (did you mean 'value'?)
+# error: 9:14: unknown parameter 'valeu' for 'set' (did you mean 'value'?)
 name: tiger
 discount: 0.95
 variables: {tiger: [left, right]}
