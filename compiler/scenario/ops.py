@@ -20,25 +20,18 @@ compiler.errors.ScenarioError: <string>:1:1: error: unknown value 'lefft' for va
 
 from __future__ import annotations
 
-import math
-from typing import Any
+import dataclasses
 
 import numpy as np
 
-from compiler.errors import ScenarioError, did_you_mean
+from compiler.errors import ScenarioError
 from compiler.ir.space import SEPARATOR, WILDCARD, FactoredSpace, Pattern, PatternError
-from compiler.lower.build import FUNCTIONS, Op
+from compiler.lower.op import Op, OpError, check_op
 from compiler.scenario.spaces import ScenarioSpaces
 from compiler.yaml_lines import YamlNode
 
-TABLES = ("T", "O", "R")
 OP_KEYS = ("function", "table", "actions", "rows", "cols", "params")
 REWARD_KEYS = ("actions", "states", "value")
-#: Parameters that hold probabilities of T or O under ``set`` (checked to lie in [0, 1]);
-#: ``values`` may be a nested list of them.
-PROBABILITY_PARAMS = ("value", "values", "probability")
-#: ``params`` key of an effect relative to the from-state (see compiler.lower.build).
-EFFECT_PARAM = "effect"
 
 
 def _pattern_error(node: YamlNode, exc: PatternError, what: str) -> ScenarioError:
@@ -132,81 +125,30 @@ def _alternatives(value_pattern: str | list[str]) -> str | list[str]:
     return value_pattern
 
 
-def _check_numbers(node: YamlNode, what: str) -> None:
-    """Every number under ``node`` must be finite (NaN and infinities are refused)."""
-    if node.is_mapping:
-        for key, _, child in node.entries():
-            _check_numbers(child, f"{what}.{key}")
-    elif node.is_sequence:
-        for i, child in enumerate(node.items()):
-            _check_numbers(child, f"{what}[{i}]")
-    elif isinstance(node.value, float) and not math.isfinite(node.value):
-        raise node.error(f"{what} is {'NaN' if math.isnan(node.value) else 'infinite'}")
+def _located(node: YamlNode, error: OpError) -> ScenarioError:
+    """``error`` of the op written at ``node``, located at the YAML node its path leads to.
 
-
-def _check_probabilities(node: YamlNode, key: str) -> None:
-    """Every number of a (nested list) probability parameter must lie in [0, 1]."""
-    if node.is_sequence:
-        for child in node.items():
-            _check_probabilities(child, key)
-    elif (
-        node.is_scalar and isinstance(node.value, int | float) and not isinstance(node.value, bool)
-    ):
-        node.as_number(f"probability '{key}'", 0.0, 1.0)
-
-
-def _check_effect(node: YamlNode, space: FactoredSpace, what: str) -> None:
-    """An effect ``{variable: value | {shift: k}}`` must name variables of ``space``."""
-    node.expect("mapping", what)
-    for name, location, target in node.entries():
-        try:
-            variable = space.variable(name)
-        except PatternError as exc:
-            raise ScenarioError(f"{exc.message} in {what}", location, exc.hint) from None
-        if target.is_mapping:
-            continue  # {shift: k}: checked by the lower tier, which defines the forms
-        try:
-            variable.index(target.as_name(f"value of '{name}'"))
-        except PatternError as exc:
-            raise _pattern_error(target, exc, what) from None
-
-
-def parse_params(
-    node: YamlNode | None, function: str, table: str, spaces: ScenarioSpaces
-) -> dict[str, Any]:
-    """An op's ``params`` as plain data, after the checks that need no lower-tier knowledge.
-
-    Numbers must be finite; ``value`` / ``probability`` of a ``set`` on T or O must lie in
-    [0, 1]; an ``effect`` must name variables of the column space (states for T,
-    observations for O) and their values.
+    The path is followed as deep as the YAML goes; a mistake in a key itself (an unknown
+    parameter or variable name) is located at the key.
 
     Examples
     --------
     >>> from compiler.yaml_lines import parse_yaml
-    >>> S = FactoredSpace.flat(["l", "r"])
-    >>> parse_params(parse_yaml("{value: 0.5}"), "set", "T", ScenarioSpaces(S, S, S))
-    {'value': 0.5}
+    >>> node = parse_yaml("{function: set, table: R, params: {valeu: 1}}")
+    >>> str(_located(node, OpError("unknown parameter", None, ("params", "valeu"), True)))
+    '<string>:1:36: error: unknown parameter'
     """
-    if node is None:
-        return {}
-    node.expect("mapping", "params")
-    _check_numbers(node, "params")
-    for key, _, child in node.entries():
-        if table in ("T", "O") and function == "set" and key in PROBABILITY_PARAMS:
-            _check_probabilities(child, key)
-        if key == EFFECT_PARAM:
-            space = spaces.observations if table == "O" else spaces.states
-            _check_effect(child, space, f"params.{key}")
-    return node.to_python()
-
-
-def _field_space(field: str, table: str, spaces: ScenarioSpaces) -> FactoredSpace | None:
-    """The space an op field selects from (None: R has no columns)."""
-    if field == "actions":
-        return spaces.actions
-    if field == "rows":
-        return spaces.states
-    return {"T": spaces.states, "O": spaces.observations}.get(table)
+    target = node
+    for depth, step in enumerate(error.path):
+        if isinstance(step, str) and step in target:
+            if error.at_key and depth == len(error.path) - 1:
+                return ScenarioError(error.message, target.key_locations[step], error.hint)
+            target = target[step]
+        elif isinstance(step, int) and target.is_sequence and 0 <= step < len(target.value):
+            target = target.value[step]
+        else:
+            break
+    return target.error(error.message, error.hint)
 
 
 def _optional_pattern(node: YamlNode, key: str, space: FactoredSpace) -> Pattern:
@@ -215,7 +157,11 @@ def _optional_pattern(node: YamlNode, key: str, space: FactoredSpace) -> Pattern
 
 
 def parse_op(node: YamlNode, spaces: ScenarioSpaces) -> Op:
-    """One ``ops:`` entry as an :class:`~compiler.lower.build.Op` located at the entry.
+    """One ``ops:`` entry as an :class:`~compiler.lower.op.Op` located at the entry.
+
+    The op is checked by :func:`compiler.lower.op.check_op` (with ``typed=True``: a ``set`` on
+    T or O writes probabilities) and each mistake is reported at the YAML node that wrote it;
+    its patterns are then checked name by name (:func:`parse_pattern`).
 
     Examples
     --------
@@ -228,42 +174,25 @@ def parse_op(node: YamlNode, spaces: ScenarioSpaces) -> Op:
     ('set', 'R', '*', 'l', {'value': 1})
     """
     node.check_keys(OP_KEYS, "an op", required=("function", "table"))
-    function = node["function"].as_name("function")
-    if function not in FUNCTIONS:
-        raise node["function"].error(
-            f"unknown lower-tier function '{function}'", did_you_mean(function, FUNCTIONS)
-        )
-    spec = FUNCTIONS[function]
-    table = node["table"].as_name("table")
-    if table not in TABLES:
-        raise node["table"].error(f"unknown table '{table}'", did_you_mean(table, TABLES))
-    if table not in spec.tables:
-        raise node["table"].error(
-            f"'{function}' does not apply to {table}",
-            "it applies to " + " and ".join(spec.tables),
-        )
-    fields: dict[str, Pattern] = {}
-    for field in ("actions", "rows", "cols"):
-        space = _field_space(field, table, spaces)
-        if space is None:
-            if field in node and node[field].text != WILDCARD:
-                raise node[field].error("R has no columns", "leave 'cols' out for R")
-            fields[field] = WILDCARD
-        else:
-            fields[field] = _optional_pattern(node, field, space)
-    params_node = node.get("params")
-    if params_node is not None:
-        params_node.check_keys(sorted(spec.params), f"the params of '{function}'")
-    params = parse_params(params_node, function, table, spaces)
-    return Op(
-        function=function,
-        table=table,
-        actions=fields["actions"],
-        rows=fields["rows"],
-        cols=fields["cols"],
-        params=params,
+    params = node.get("params")
+    written = Op(
+        function=node["function"].as_name("function"),
+        table=node["table"].as_name("table"),
+        cols=node["cols"].to_python() if "cols" in node else WILDCARD,
+        params={} if params is None else params.to_python(),
         source=node.location,
         origin={},
+    )
+    try:  # the lower tier's one check of an op, its mistakes located in the YAML
+        check_op(written, spaces.states, spaces.observations, typed=True)
+    except OpError as exc:
+        raise _located(node, exc) from None
+    columns = {"T": spaces.states, "O": spaces.observations}.get(written.table)
+    return dataclasses.replace(
+        written,
+        actions=_optional_pattern(node, "actions", spaces.actions),
+        rows=_optional_pattern(node, "rows", spaces.states),
+        cols=WILDCARD if columns is None else _optional_pattern(node, "cols", columns),
     )
 
 
