@@ -2,12 +2,26 @@
 
 from __future__ import annotations
 
+import inspect
+
 import numpy as np
 import pytest
 
+import solver.policy.alpha
+import solver.policy.files
+import solver.simulation
 from compiler.errors import PomdpcError
 from compiler.ir.testing_models import TIGER_VALUE, tiger
-from solver import METHODS, AlphaVectorPolicy, solve
+from solver import (
+    METHODS,
+    AlphaVectorPolicy,
+    BoundsHistory,
+    Policy,
+    load_policy,
+    save_policy,
+    simulate,
+    solve,
+)
 
 # hsvi and sarsop close the gap on tiger in about a second; pbvi/perseus run to convergence
 TIMEOUTS = {"sarsop": 20.0, "hsvi": 20.0, "pbvi": 8.0, "perseus": 8.0}
@@ -71,3 +85,31 @@ def test_unknown_method_names_the_choices() -> None:
 def test_undiscounted_models_are_refused_with_a_hint() -> None:
     with pytest.raises(PomdpcError, match=r"discount 1 is outside \(0, 1\)"):
         solve(tiger(discount=1.0), "hsvi")
+
+
+def test_the_package_re_exports_its_public_face() -> None:
+    assert (simulate, load_policy, save_policy) == (
+        solver.simulation.simulate,
+        solver.policy.files.load_policy,
+        solver.policy.files.save_policy,
+    )
+    assert (Policy, AlphaVectorPolicy, BoundsHistory) == (
+        solver.policy.alpha.Policy,
+        solver.policy.alpha.AlphaVectorPolicy,
+        solver.policy.alpha.BoundsHistory,
+    )
+
+
+@pytest.mark.parametrize("method", sorted(METHODS))
+def test_every_method_takes_what_the_solver_protocol_says(method: str) -> None:
+    cls = METHODS[method]
+    inspect.signature(cls).bind(tiger(), seed=0, progress=None, face_grid=True)
+    inspect.signature(cls.run).bind(None, timeout=1.0, target_gap=1e-3)
+    assert cls.method == method
+
+
+def test_every_method_reports_its_history_and_seconds(solved: AlphaVectorPolicy) -> None:
+    """What the benchmarks read of every run."""
+    assert isinstance(solved.history, BoundsHistory) and len(solved.history) >= 2
+    assert isinstance(solved.info["seconds"], float) and solved.info["seconds"] >= 0.0
+    assert solved.method in METHODS

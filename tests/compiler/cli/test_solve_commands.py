@@ -7,8 +7,9 @@ import json
 import pytest
 
 from compiler.cli import main
+from compiler.cli.solve_commands import METHOD_NAMES
 from compiler.ir.testing_models import TIGER_VALUE, tiger
-from solver import AlphaVectorPolicy
+from solver import METHODS, AlphaVectorPolicy
 
 
 @pytest.fixture
@@ -64,3 +65,8 @@ def test_plot_option_writes_a_png(tiger_file, tmp_path) -> None:  # noqa: ANN001
     png = tmp_path / "bounds.png"
     assert main(["solve", str(tiger_file), "--timeout", "20", "--quiet", "--plot", str(png)]) == 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_cli_names_every_solver_method() -> None:
+    """``--method``'s choices are spelled in the CLI so that registering imports no solver."""
+    assert sorted(METHOD_NAMES) == sorted(METHODS)
