@@ -30,7 +30,7 @@ from __future__ import annotations
 import dataclasses
 import os
 
-from compiler.ir.check import DEFAULT_ATOL
+from compiler.ir.check import TOLERANCES
 from compiler.ir.model import Model
 from compiler.lower.build import compile_ops
 from compiler.scenario.check import check_observed, check_rows
@@ -171,7 +171,7 @@ def check_compiled(model: Model, scenario: Scenario) -> None:
 
     Each mistake is a :class:`~compiler.errors.ScenarioError` at the scenario line responsible:
     the first op that wrote the row (:func:`compiler.scenario.check.check_rows`, tolerance
-    :data:`compiler.ir.check.DEFAULT_ATOL`), or the variable's definition
+    ``TOLERANCES.exact`` of :mod:`compiler.ir.check`), or the variable's definition
     (:func:`compiler.scenario.check.check_observed`).
 
     Parameters
@@ -181,7 +181,7 @@ def check_compiled(model: Model, scenario: Scenario) -> None:
     scenario : Scenario
         Expanded: its ops are the ones the model was compiled from.
     """
-    check_rows(model, scenario.ops, scenario.location, atol=DEFAULT_ATOL)
+    check_rows(model, scenario.ops, scenario.location, atol=TOLERANCES.exact)
     check_observed(model, scenario.variable_locations, scenario.location)
 
 
