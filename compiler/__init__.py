@@ -20,7 +20,8 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from compiler.errors import Location, ModelFileError, PomdpcError, PomdpcWarning, ScenarioError
-from compiler.ir.model import Model, belief_update, expected_reward
+from compiler.ir.belief import update as belief_update
+from compiler.ir.model import Model, expected_reward
 from compiler.ir.space import FactoredSpace, Variable
 
 if TYPE_CHECKING:  # what the lazy names are, for type checkers and editors

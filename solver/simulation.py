@@ -2,12 +2,12 @@
 
 Each step of every episode samples the next state from ``T[a]`` and an observation from
 ``O[a]``, collects the discounted reward ``R(s, a)``, and lets the controller update: for a
-belief policy, a Bayes filter over the whole batch of beliefs at once (one matrix product per
-action taken). State variables marked fully observed (``Variable.observed``, POMDPX
-``fullyObs``) are seen exactly, at the start and after every step, as in SARSOP's MOMDP
-simulator: the controller hears their values with the observation, and beliefs are
-conditioned on them. The result is the mean discounted return with the half-width of its 95%
-confidence interval (Student's t).
+belief policy, the Bayes filter of :mod:`compiler.ir.belief` over the whole batch of beliefs
+at once (one matrix product per action taken). State variables marked fully observed
+(``Variable.observed``, POMDPX ``fullyObs``) are seen exactly, at the start and after every
+step, as in SARSOP's MOMDP simulator: the controller hears their values with the
+observation, and beliefs are conditioned on them. The result is the mean discounted return
+with the half-width of its 95% confidence interval (Student's t).
 
 What decides the actions is a :class:`Controller`: it is reset for a batch of episodes,
 chooses one action per episode, and hears the actions and observations that followed.
@@ -35,14 +35,13 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 import scipy.sparse as sp
 
+from compiler.ir.belief import DENSE_STATES, BayesFilter
 from compiler.ir.model import Model
 from solver.policy.alpha import AlphaVectorPolicy, Policy
 from solver.policy.momdp import MomdpLayout
 
 #: Beliefs held at once are capped at about this many numbers (episodes x states).
 BATCH_ENTRIES = 4_000_000
-#: Models with at most this many states are simulated with dense arrays.
-DENSE_STATES = 128
 
 
 @runtime_checkable
@@ -71,11 +70,11 @@ class Controller(Protocol):
 
 
 class BatchFilter:
-    """Bayes filter over a batch of beliefs: one matrix product per action taken.
+    """The simulator's beliefs: the model's :class:`~compiler.ir.belief.BayesFilter` over a
+    batch, copies of ``b0``, and conditioning on the fully observed state variables.
 
-    ``b'(s') ∝ O[a][s', o] * sum_s T[a][s, s'] b(s)`` for every row. Small models (up to
-    :data:`DENSE_STATES` states) keep dense arrays, where numpy beats sparse bookkeeping;
-    larger ones keep CSR beliefs, so a belief on a few states costs only those states.
+    Small models (up to :data:`~compiler.ir.belief.DENSE_STATES` states) keep dense arrays,
+    larger ones CSR beliefs (see :mod:`compiler.ir.belief`).
 
     Parameters
     ----------
@@ -94,17 +93,11 @@ class BatchFilter:
 
     def __init__(self, model: Model, dense: bool | None = None):
         self.model = model
-        self.dense = model.num_states <= DENSE_STATES if dense is None else dense
+        self.bayes = BayesFilter(model, dense)
+        self.dense = self.bayes.dense
         layout = MomdpLayout.of(model)
         #: joint index of the fully observed variables of every state (None without any)
         self.observed_part = None if layout.is_flat else layout.x
-        if self.dense:
-            self.transitions: list[Any] = [t.toarray() for t in model.T]
-            self.likelihoods: list[Any] = [o.T.toarray() for o in model.O]
-        else:
-            self.transitions = list(model.T)
-            # row o of O[a].T is the likelihood of observation o over end states
-            self.likelihoods = [o.T.tocsr() for o in model.O]
 
     def initial(self, episodes: int) -> Any:
         """``episodes`` copies of ``b0`` (dense array or CSR, as this filter keeps them)."""
@@ -150,47 +143,8 @@ class BatchFilter:
 
         A row whose observation had probability 0 keeps its prediction (renormalised).
         """
-        actions = np.asarray(actions, dtype=np.int64)
-        observations = np.asarray(observations, dtype=np.int64)
-        if self.dense:
-            dense = beliefs.toarray() if sp.issparse(beliefs) else np.asarray(beliefs, float)
-            return self._update_dense(dense, actions, observations)
-        return self._update_sparse(sp.csr_matrix(beliefs), actions, observations)
-
-    def _update_dense(
-        self, beliefs: np.ndarray, actions: np.ndarray, observations: np.ndarray
-    ) -> np.ndarray:
-        out = np.empty_like(beliefs)
-        for action in np.unique(actions):
-            rows = np.flatnonzero(actions == action)
-            predicted = beliefs[rows] @ self.transitions[action]
-            joint = predicted * self.likelihoods[action][observations[rows]]
-            impossible = joint.sum(axis=1) <= 0.0
-            joint[impossible] = predicted[impossible]  # rather than divide by zero
-            out[rows] = joint / joint.sum(axis=1, keepdims=True)
-        return out
-
-    def _update_sparse(
-        self, beliefs: sp.csr_matrix, actions: np.ndarray, observations: np.ndarray
-    ) -> sp.csr_matrix:
-        blocks, order = [], []
-        for action in np.unique(actions):
-            rows = np.flatnonzero(actions == action)
-            predicted = beliefs[rows] @ self.transitions[action]
-            joint = predicted.multiply(self.likelihoods[action][observations[rows]]).tocsr()
-            totals = np.asarray(joint.sum(axis=1)).ravel()
-            impossible = totals <= 0.0
-            if impossible.any():  # keep the prediction rather than divide by zero
-                joint = sp.vstack(
-                    [predicted[i] if impossible[i] else joint[i] for i in range(rows.size)]
-                ).tocsr()
-                totals = np.asarray(joint.sum(axis=1)).ravel()
-            blocks.append(sp.diags(1.0 / totals) @ joint)
-            order.append(rows)
-        stacked = sp.vstack(blocks).tocsr()
-        inverse = np.empty(actions.size, dtype=np.int64)
-        inverse[np.concatenate(order)] = np.arange(actions.size)
-        return stacked[inverse]
+        posterior, _ = self.bayes.update(beliefs, actions, np.asarray(observations, np.int64))
+        return posterior
 
 
 class BeliefController:

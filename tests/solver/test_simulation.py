@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from compiler.ir.model import belief_update
+from compiler.ir.belief import update as belief_update
 from compiler.ir.testing_models import TIGER_VALUE, random_model, tiger
 from solver.exact import exact_value_iteration
 from solver.policy.alpha import AlphaVectorPolicy
@@ -172,7 +172,7 @@ class _Recorder(_ByBelief):
 
 @pytest.mark.parametrize("dense", [True, False])
 def test_fully_observed_variables_condition_the_beliefs(dense):
-    from tests.solver.test_policy_xml import valve2
+    from tests.solver.policy.test_sarsop_xml import valve2
 
     model = valve2()
     model.b0 = np.array([0.4, 0.1, 0.4, 0.1])  # the power is unknown to the model's b0 ...
@@ -195,7 +195,7 @@ def test_fully_observed_variables_condition_the_beliefs(dense):
 def test_initial_value_sees_the_observed_variables_first():
     from solver.policy.sarsop_xml import read_policy
     from solver.simulation import initial_value
-    from tests.solver.test_policy_xml import DATA, valve2
+    from tests.solver.policy.test_sarsop_xml import DATA, valve2
 
     model = valve2()
     model.b0 = np.array([0.5, 0.0, 0.25, 0.25])

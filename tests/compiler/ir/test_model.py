@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from compiler.ir.model import Model, belief_update, expected_reward
+from compiler.ir.model import Model, expected_reward
 from compiler.ir.space import FactoredSpace, Variable
 
 
@@ -65,14 +65,6 @@ def test_expected_reward_folds_end_state_and_observation():
     got = expected_reward(T, O, R_saso=r_saso)
     # s=0: 0.5*(1.0*0) + 0.5*(0.25*0 + 0.75*8) = 3 ; s=1: 1.0*(0.25*4 + 0.75*0) = 1
     assert got.ravel().tolist() == [3.0, 1.0]
-
-
-def test_belief_update_is_bayes():
-    m = valve()
-    b, p = belief_update(m, m.b0, 0, 1)
-    predicted = m.T[0].T @ m.b0
-    joint = predicted * m.O[0][:, 1].toarray().ravel()
-    assert np.allclose(b, joint / joint.sum()) and np.isclose(p, joint.sum())
 
 
 def test_atomic_outputs_get_ordinary_permissions(tmp_path):

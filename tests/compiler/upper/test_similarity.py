@@ -1,4 +1,4 @@
-"""Similarity metrics (seed 002 IV.C) and soft evidence for multi-label percepts."""
+"""Similarity metrics (seed 002 IV.C)."""
 
 import numpy as np
 import pytest
@@ -6,13 +6,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from building_blocks import DATA_DIR
-from compiler.ir.model import Model, belief_update
-from compiler.ir.soft_evidence import (
-    observation_likelihood,
-    percept_likelihood,
-    soft_belief_update,
-)
-from compiler.ir.space import FactoredSpace, Variable
 from compiler.upper.similarity import (
     MetricError,
     accuracy_metric,
@@ -115,52 +108,3 @@ def test_accuracy_and_constant_metrics():
     assert constant_metric(["a", "b"], "b").tolist() == [[0.0, 1.0], [0.0, 1.0]]
     with pytest.raises(MetricError):
         metric_from_spec({"telepathy": 1}, ["a"], DATA_DIR)
-
-
-def test_multi_label_percept_is_soft_evidence():
-    """p(waving)=0.7, p(standing)=0.8 do not sum to 1 and need not."""
-    values = ["sitting", "waving", "standing"]
-    likelihood = percept_likelihood({"waving": 0.7, "standing": 0.8}, values)
-    assert likelihood.tolist() == pytest.approx([0.01, 0.7, 0.8])
-    with pytest.raises(ValueError, match="not one of"):
-        percept_likelihood({"dancing": 0.5}, values)
-    with pytest.raises(ValueError, match="must lie in"):
-        percept_likelihood({"waving": 1.5}, values)
-
-
-def _two_modality_model():
-    S = FactoredSpace(
-        [Variable("speech", ("hello", "hold")), Variable("activity", ("waving", "standing"))]
-    )
-    Z = FactoredSpace(
-        [Variable("speech", ("hello", "hold")), Variable("activity", ("waving", "standing"))]
-    )
-    speech = np.array([[0.8, 0.2], [0.3, 0.7]])
-    activity = np.array([[0.9, 0.1], [0.2, 0.8]])
-    O = np.kron(speech, activity)  # product observation model, last variable fastest
-    A = FactoredSpace.flat(["idle"], "action")
-    return Model(S, A, Z, [np.eye(4)], [O], np.zeros((4, 1)), np.full(4, 0.25), 0.95)
-
-
-def test_soft_update_equals_bayes_for_a_hard_observation():
-    model = _two_modality_model()
-    for o in range(4):
-        hard = np.zeros(4)
-        hard[o] = 1.0
-        soft, _ = soft_belief_update(model, model.b0, 0, hard)
-        bayes, _ = belief_update(model, model.b0, 0, o)
-        assert np.allclose(soft, bayes)
-
-
-def test_soft_update_weighs_the_labels():
-    model = _two_modality_model()
-    likelihood = observation_likelihood(
-        model.observations,
-        {"speech": {"hold": 0.8, "hello": 0.2}, "activity": {"waving": 0.7, "standing": 0.8}},
-    )
-    posterior, evidence = soft_belief_update(model, model.b0, 0, likelihood)
-    assert evidence > 0 and np.isclose(posterior.sum(), 1.0)
-    by_speech = posterior.reshape(2, 2).sum(axis=1)
-    assert by_speech[1] > by_speech[0]  # "hold position" was the likelier utterance
-    scaled, _ = soft_belief_update(model, model.b0, 0, 3.0 * likelihood)
-    assert np.allclose(scaled, posterior)  # only ratios matter
