@@ -66,8 +66,15 @@ class Variable:
     values : sequence of str
         Its values in index order, e.g. ``("Hall", "Kitchen")``.
     observed : bool
-        True if the robot observes this variable exactly (mixed observability, POMDPX's
-        ``fullyObs``); solvers may exploit it as SARSOP's MOMDP representation does.
+        True if the agent sees this variable's value after every step: the observation
+        model ``O`` reveals it (each observation comes from end states that agree on it;
+        :func:`compiler.ir.check.unrevealed_observed` finds a violation). Every reader keeps
+        this promise (docs/formats.md, "Fully observed variables"): the scenario check
+        refuses an ``observed`` variable ``O`` does not reveal, the POMDPX reader folds a
+        ``fullyObs`` variable ``O`` does not reveal into the observations, and the ``.pomdp``
+        reader marks a variable only when ``O`` reveals it. So the flat model already holds
+        the information, and the mark only lets solvers and policy files use SARSOP's mixed
+        observability (MOMDP) split, :class:`solver.policy.momdp.MomdpLayout`.
 
     Examples
     --------

@@ -47,8 +47,9 @@ import scipy.sparse as sp
 from compiler.atomic import atomic_text
 from compiler.errors import Location, ModelFileError, PomdpcWarning, ValidationError
 from compiler.formats.cassandra.parser import COUNT_PREFIX, KEYWORDS, CassandraParser
+from compiler.ir.check import unrevealed_observed
 from compiler.ir.model import Model
-from compiler.ir.space import FactoredSpace
+from compiler.ir.space import FactoredSpace, Variable
 
 #: the variable names a flat space read from a ``.pomdp`` file gets
 VARIABLE_NAMES = {"states": "state", "actions": "action", "observations": "observation"}
@@ -131,18 +132,12 @@ def read(path: str | os.PathLike[str]) -> Model:
                     "the names declared in the file are used instead",
                 )
             )
-    for warning in found:
-        warnings.warn(warning, stacklevel=2)
-    metadata: dict[str, Any] = {
-        "source": str(file),
-        "format": "pomdp",
-        "warnings": [w.format() for w in found],
-    }
+    metadata: dict[str, Any] = {"source": str(file), "format": "pomdp", "warnings": []}
     if raw.counts:
         metadata["counts"] = raw.counts
     if raw.mdp:
         metadata["mdp"] = True
-    return Model(
+    model = Model(
         states=spaces["states"],
         actions=spaces["actions"],
         observations=spaces["observations"],
@@ -155,6 +150,55 @@ def read(path: str | os.PathLike[str]) -> Model:
         name=file.stem,
         metadata=metadata,
     )
+    if header is not None:
+        comment = Location(str(file), text.count("\n", 0, header.start()) + 1, 1)
+        found += _unmark_unrevealed(model, comment)
+    for warning in found:
+        warnings.warn(warning, stacklevel=2)
+    model.metadata["warnings"] = [w.format() for w in found]
+    return model
+
+
+def _unmark_unrevealed(model: Model, where: Location) -> list[PomdpcWarning]:
+    """Clear the ``observed`` mark of every state variable ``O`` does not reveal.
+
+    A ``.pomdp`` file has no notion of an observed variable; only our ``# pomdpc-names:``
+    comment brings the marks, and ``Variable.observed`` promises that ``O`` reveals the
+    variable (docs/formats.md). A mark the file's ``O`` does not back is dropped with a
+    warning, so the model means what the file says. Changes ``model`` in place.
+
+    Parameters
+    ----------
+    model : Model
+        As read, with the spaces of the comment.
+    where : Location
+        The comment's line, where the warnings point.
+
+    Returns
+    -------
+    list of PomdpcWarning
+        One per mark dropped.
+    """
+    dropped: list[PomdpcWarning] = []
+    while (violation := unrevealed_observed(model)) is not None:
+        name, action, obs, first, second = violation
+        position = model.states.position(name)
+        variables = list(model.states.variables)
+        values = variables[position].values
+        variables[position] = Variable(name, values)
+        digits = model.states.decode(np.array([first, second]))[:, position]
+        model.states = FactoredSpace(variables)
+        dropped.append(
+            PomdpcWarning(
+                f"the '# {NAMES_HEADER}' comment marks '{name}' observed, but under action "
+                f"'{model.actions.name(action)}' observation '{model.observations.name(obs)}' "
+                f"comes from states with {name} '{values[digits[0]]}' and "
+                f"'{values[digits[1]]}'",
+                where,
+                f"'{name}' is read as not observed (observed means O reveals it)",
+            )
+        )
+    return dropped
 
 
 def _find_header(text: str) -> re.Match[str] | None:

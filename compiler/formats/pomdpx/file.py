@@ -9,7 +9,9 @@ per-variable conditionals, the states are written as one joint ``<StateVar>`` in
 likewise the observations). The file begins with ``<?xml`` (SARSOP sniffs it), uses only
 ``TBL`` tables, ``identity`` where a variable keeps its value, and ``uniform`` nowhere.
 Original names and spaces travel in ``<Description>`` as ``pomdpc-names: {json}``, so
-:func:`read` gives back the model's own spaces.
+:func:`read` gives back the model's own spaces. A ``fullyObs`` variable the ``<ObsFunction>``
+does not reveal is folded into the observations (:func:`fold_unrevealed`), so that
+``Variable.observed`` means what it means everywhere: ``O`` reveals it.
 
 Examples
 --------
@@ -19,11 +21,11 @@ Examples
 >>> S = FactoredSpace([Variable("power", ("off", "on"), observed=True),
 ...                    Variable("valve", ("ok", "leaking"))])
 >>> A = FactoredSpace.flat(["wait", "toggle"], "action")
->>> Z = FactoredSpace.flat(["dry", "wet"], "observation")
+>>> Z = FactoredSpace([Variable("power", ("off", "on")), Variable("sensor", ("dry", "wet"))])
 >>> keep, flip = np.eye(2), np.array([[0.0, 1.0], [1.0, 0.0]])
 >>> leak = np.array([[0.9, 0.1], [0.0, 1.0]])
 >>> T = [np.kron(keep, leak), np.kron(flip, leak)]
->>> O = [np.tile([[0.8, 0.2], [0.3, 0.7]], (2, 1))] * 2
+>>> O = [np.kron(keep, [[0.8, 0.2], [0.3, 0.7]])] * 2  # reveals the power, as observed means
 >>> m = Model(S, A, Z, T, O, np.zeros((4, 2)), np.array([0.8, 0.2, 0, 0]), 0.95)
 >>> path = pathlib.Path(tempfile.mkdtemp()) / "valve.pomdpx"
 >>> write(m, path)
@@ -43,11 +45,15 @@ import warnings
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+import scipy.sparse as sp
+
 from compiler.errors import ValidationError
 from compiler.formats.cassandra.file import read_file_bytes
 from compiler.formats.pomdpx.reader import PomdpxReader, build_arrays
 from compiler.formats.pomdpx.writer import NAMES_HEADER, write_pomdpx, written_spaces
 from compiler.formats.pomdpx.xml_tree import parse_text
+from compiler.ir.check import unrevealed_observed
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
 
@@ -129,7 +135,7 @@ def read(path: str | os.PathLike[str]) -> Model:
             reader.warn(f"ignored the '{NAMES_HEADER}' description: {problem}", description)
     for warning in reader.warnings:
         warnings.warn(warning, stacklevel=2)
-    return Model(
+    model = Model(
         states=spaces["states"],
         actions=spaces["actions"],
         observations=spaces["observations"],
@@ -145,6 +151,71 @@ def read(path: str | os.PathLike[str]) -> Model:
             "format": "pomdpx",
             "warnings": [w.format() for w in reader.warnings],
         },
+    )
+    folded = fold_unrevealed(model, replace_placeholder=not reader.obs_vars)
+    if folded:
+        model.metadata["folded_into_observations"] = folded
+    return model
+
+
+def fold_unrevealed(model: Model, replace_placeholder: bool = False) -> list[str]:
+    """Make ``O`` reveal every observed state variable, adding it to the observations.
+
+    SARSOP's agent sees the next value ``x'`` of a ``fullyObs`` variable with every
+    observation ``z``; the flat model gets the same information when its observation is the
+    pair ``(z, x')``: a new last observation variable, so observation ``k`` becomes
+    ``k * |X| + x'``. Variables ``O`` already reveals (files we wrote from a compiled
+    scenario) are left alone, so those models read back unchanged. Changes ``model`` in
+    place; the check is :func:`compiler.ir.check.unrevealed_observed`.
+
+    Parameters
+    ----------
+    model : Model
+        Its ``observed`` state variables are the file's ``fullyObs`` ones.
+    replace_placeholder : bool
+        The file has no ``<ObsVar>``: the one-value ``none`` observation is dropped and the
+        folded variables are the whole observation.
+
+    Returns
+    -------
+    list of str
+        The state variables folded in, in declaration order.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> S = FactoredSpace([Variable("door", ("open", "shut"), observed=True)])
+    >>> A = FactoredSpace.flat(["go"], "action"); Z = FactoredSpace.flat(["beep"], "obs")
+    >>> m = Model(S, A, Z, [np.eye(2)], [np.ones((2, 1))], np.zeros((2, 1)), [1.0, 0], 0.9)
+    >>> fold_unrevealed(m), m.observations.names(), m.O[0].toarray().tolist()
+    (['door'], ['beep|open', 'beep|shut'], [[1.0, 0.0], [0.0, 1.0]])
+    """
+    folded: list[str] = []
+    while (found := unrevealed_observed(model)) is not None:
+        name = found[0]
+        position = model.states.position(name)
+        variable = model.states.variables[position]
+        stride = int(model.states.strides[position])
+        value_of_state = (np.arange(model.num_states) // stride) % variable.size
+        kept = [] if replace_placeholder and not folded else list(model.observations.variables)
+        taken = {v.name for v in kept}
+        seen_name, copies = name, 1
+        while seen_name in taken:  # an <ObsVar> may already carry the state variable's name
+            seen_name, copies = f"{name}_seen" + (str(copies) if copies > 1 else ""), copies + 1
+        seen = Variable(seen_name, variable.values)
+        model.observations = FactoredSpace([*kept, seen])
+        model.O = [_with_seen_value(o, value_of_state, variable.size) for o in model.O]
+        folded.append(name)
+    return folded
+
+
+def _with_seen_value(matrix: sp.csr_matrix, value_of_state: np.ndarray, size: int) -> sp.csr_matrix:
+    """``O'[s', z * size + x(s')] = O[s', z]``: the observation extended by the seen value."""
+    rows = np.repeat(np.arange(matrix.shape[0]), np.diff(matrix.indptr))
+    # within a row x(s') is fixed, so the new columns stay sorted: still canonical CSR
+    columns = matrix.indices.astype(np.int64) * size + value_of_state[rows]
+    return sp.csr_matrix(
+        (matrix.data, columns, matrix.indptr), shape=(matrix.shape[0], matrix.shape[1] * size)
     )
 
 

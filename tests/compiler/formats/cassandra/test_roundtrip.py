@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from compiler.errors import PomdpcWarning, ValidationError
 from compiler.formats.cassandra.file import KEYWORDS, mangle_names, read, write
+from compiler.formats.pomdpx.file import fold_unrevealed
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
 
@@ -64,7 +65,9 @@ def models(draw):
     b0 = stochastic(draw, 1, n_s)[0]
     discount = draw(st.floats(0.01, 1.0))
     sense = draw(st.sampled_from(["reward", "cost"]))
-    return Model(states, actions, observations, T, O, R, b0, discount, sense=sense, name="random")
+    model = Model(states, actions, observations, T, O, R, b0, discount, sense=sense, name="random")
+    fold_unrevealed(model)  # observed means O reveals it: a model every reader keeps as it is
+    return model
 
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -11,13 +11,15 @@ import pytest
 from compiler.errors import ValidationError
 from compiler.formats.cassandra import file as cassandra
 from compiler.formats.pomdpx import file as pomdpx
+from compiler.ir.check import unrevealed_observed
 from tests.compiler.formats.cassandra.test_benchmarks import listed_sizes
 from tests.compiler.formats.pomdpx.test_roundtrip import schema
 from tests.conftest import BENCHMARK_MODELS, needs_shared, shared_models
 
 HUGE = "RockSample_11_11.pomdpx"
 PX_FILES = [p for p in shared_models("*.pomdpx") if p.name != HUGE]
-#: state variables SARSOP's examples declare fullyObs (MOMDPs)
+#: state variables SARSOP's examples declare fullyObs (MOMDPs); neither file's obs_sensor
+#: reveals the robot, so the reader folds it into the observations
 OBSERVED = {"TagAvoid.pomdpx": ["robot"], "RockSample_7_8.pomdpx": ["robot"]}
 #: twins whose flat orders correspond (the others are MOMDP re-encodings of the model)
 TWINS = ["Tiger", "Hallway", "Hallway2"]
@@ -42,9 +44,13 @@ def quietly(reader, path):
 def test_benchmark_pomdpx_reads_with_listed_sizes(path):
     model, messages = quietly(pomdpx.read, path)
     n_s, n_a, n_z, discount = listed_sizes()[path.name]
-    assert (model.num_states, model.num_actions, model.num_observations) == (n_s, n_a, n_z)
+    folded = OBSERVED.get(path.name, [])
+    n_seen = int(np.prod([model.states.variable(name).size for name in folded]))
+    assert (model.num_states, model.num_actions, model.num_observations) == (n_s, n_a, n_z * n_seen)
     assert model.discount == discount and messages == []
-    assert model.observed_variables == OBSERVED.get(path.name, [])
+    assert model.observed_variables == folded
+    assert model.metadata.get("folded_into_observations", []) == folded
+    assert unrevealed_observed(model) is None
     for matrix in model.T + model.O:
         assert np.allclose(np.asarray(matrix.sum(axis=1)).ravel(), 1.0, atol=1e-5)
     assert model.b0.sum() == pytest.approx(1.0, abs=1e-9)

@@ -8,6 +8,7 @@ import pytest
 
 from compiler.errors import PomdpcWarning
 from compiler.formats.pomdpx.file import read
+from compiler.ir.check import unrevealed_observed
 
 VALVE2 = """<?xml version="1.0" encoding="UTF-8"?>
 <pomdpx version="1.0" id="valve2">
@@ -65,7 +66,11 @@ def test_valve2_spaces_and_observed_marks(tmp_path):
     assert m.observed_variables == ["power"]
     assert m.states.names() == ["off|ok", "off|leaking", "on|ok", "on|leaking"]
     assert m.actions.names() == ["inspect", "repair", "toggle"]
-    assert m.observations.names() == ["dry", "wet"]
+    # the sensor does not reveal the fullyObs power: it is folded into the observations
+    assert [v.name for v in m.observations.variables] == ["sensor", "power"]
+    assert m.observations.names() == ["dry|off", "dry|on", "wet|off", "wet|on"]
+    assert m.metadata["folded_into_observations"] == ["power"]
+    assert unrevealed_observed(m) is None
     assert m.discount == 0.95
 
 
@@ -79,8 +84,8 @@ def test_valve2_entries(tmp_path):
     assert m.T[A("toggle")][S("off|ok"), S("on|ok")] == pytest.approx(0.9)
     assert m.T[A("toggle")][S("off|ok"), S("on|leaking")] == pytest.approx(0.1)
     assert m.T[A("inspect")][S("on|ok")].toarray().tolist() == [[0.0, 0.0, 0.9, 0.1]]
-    assert m.O[A("inspect")][S("on|leaking"), Z("dry")] == 0.2
-    assert m.O[A("repair")][S("off|ok")].toarray().tolist() == [[0.5, 0.5]]
+    assert m.O[A("inspect")][S("on|leaking"), Z("dry|on")] == 0.2
+    assert m.O[A("repair")][S("off|ok")].toarray().tolist() == [[0.5, 0.0, 0.5, 0.0]]
     # separate Funcs add up
     assert m.R[S("off|leaking"), A("repair")] == -15.0
     assert m.R[S("on|ok"), A("inspect")] == -1.0

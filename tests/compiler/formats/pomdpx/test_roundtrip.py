@@ -10,7 +10,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from compiler.formats.pomdpx.file import read, write
+from compiler.formats.pomdpx.file import fold_unrevealed, read, write
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
 from tests.compiler.formats.cassandra.test_roundtrip import models
@@ -80,7 +80,9 @@ def product_model(seed=0):
     R[:, 1] = -1.0
     R[states.select({"battery": "low"}), :] -= 5.0
     b0 = np.einsum("i,j,k->ijk", [1.0, 0, 0], [0.5, 0.5], [0.2, 0.8]).ravel()
-    return Model(states, actions, observations, T, O, R, b0, 0.9, name="rover")
+    model = Model(states, actions, observations, T, O, R, b0, 0.9, name="rover")
+    fold_unrevealed(model)  # the rover sees its room (observed means O reveals it)
+    return model
 
 
 def cond_probs(text):
@@ -91,7 +93,7 @@ def test_factored_model_is_written_per_variable_over_true_parents(tmp_path):
     model = product_model()
     write(model, tmp_path / "rover.pomdpx")
     text = (tmp_path / "rover.pomdpx").read_text()
-    assert text.count("<StateVar ") == 3 and text.count("<ObsVar ") == 2
+    assert text.count("<StateVar ") == 3 and text.count("<ObsVar ") == 3
     assert 'vnamePrev="room_0" vnameCurr="room_1" fullyObs="true"' in text
     assert 'vnamePrev="door_0" vnameCurr="door_1" fullyObs="false"' in text
     parents = cond_probs(text)
@@ -99,6 +101,7 @@ def test_factored_model_is_written_per_variable_over_true_parents(tmp_path):
     assert parents["door_1"] == "action room_0 door_0"
     assert parents["battery_1"] == "battery_0"
     assert parents["seen"] == "door_1" and parents["beep"] == "battery_1"
+    assert parents["room_2"] == "room_1"  # the observed room, seen through O
     assert parents["reward"] == "action battery_0"
     assert parents["room_0"] == "null"
     # a variable an action leaves alone is written as identity, '*' over unused parents
@@ -190,7 +193,7 @@ def product_models(draw):
     b0 = np.ones(states.size)
     for i, n in enumerate(sizes):
         b0 *= conditional([], n)[digits[:, i]]
-    return Model(
+    model = Model(
         states,
         FactoredSpace.flat([f"a{k}" for k in range(n_a)], "action"),
         FactoredSpace.flat([f"z{k}" for k in range(n_z)], "observation"),
@@ -201,6 +204,8 @@ def product_models(draw):
         0.9,
         name="product",
     )
+    fold_unrevealed(model)  # observed means O reveals it: a model the reader keeps as it is
+    return model
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
