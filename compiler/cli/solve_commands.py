@@ -45,6 +45,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "-o", "--output", metavar="POLICY", help="write the policy (.npz ours, .policy SARSOP XML)"
     )
+    parser.add_argument(
+        "--policy-layout",
+        default="auto",
+        choices=("auto", "flat", "momdp"),
+        help="vectors of a .policy file: flat (one entry per state, what SARSOP reads for a "
+        ".pomdp, and pomdp_py) or momdp (split by the fully observed variables, what SARSOP "
+        "reads for a .pomdpx declaring them fullyObs); auto: what MODEL's file needs (momdp "
+        "for a .pomdpx, flat otherwise)",
+    )
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     parser.add_argument("--plot", metavar="FILE.png", help="write a convergence plot")
@@ -89,8 +98,12 @@ def run_solve(args: argparse.Namespace) -> int:
         display.final()
     if args.output:
         from solver.policy.files import save_policy
+        from solver.policy.sarsop_xml import policy_layout
 
-        save_policy(policy, Path(args.output), model=model)
+        layout = args.policy_layout
+        if layout == "auto":  # decided by the file the user gave, not by the model
+            layout = policy_layout(model, args.model)
+        save_policy(policy, Path(args.output), model=model, layout=layout)
     if args.plot:
         from solver.plot import plot_history
 

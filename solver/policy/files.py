@@ -22,6 +22,7 @@ from pathlib import Path
 from compiler.errors import Location, ModelFileError, did_you_mean
 from compiler.ir.model import Model
 from solver.policy.alpha import AlphaVectorPolicy
+from solver.policy.sarsop_xml import Layout, read_policy, write_policy
 
 #: Policy file extensions and what they hold.
 POLICY_FORMATS = {".npz": "pomdpc alpha vectors", ".policy": "SARSOP XML"}
@@ -41,7 +42,11 @@ def _suffix(path: Path) -> str:
 
 
 def save_policy(
-    policy: AlphaVectorPolicy, path: str | os.PathLike[str], model: Model | None = None
+    policy: AlphaVectorPolicy,
+    path: str | os.PathLike[str],
+    model: Model | None = None,
+    *,
+    layout: Layout = "auto",
 ) -> None:
     """Write ``policy`` in the format ``path``'s extension names, atomically.
 
@@ -52,14 +57,15 @@ def save_policy(
         ``.npz`` (bit-identical on load) or ``.policy`` (SARSOP XML).
     model : Model, optional
         Passed to :func:`solver.policy.sarsop_xml.write_policy` (size check, MOMDP layout).
+    layout : {"auto", "flat", "momdp"}
+        The vector layout of a ``.policy`` file (:func:`~solver.policy.sarsop_xml.policy_layout`
+        gives the one a model file needs); an ``.npz`` always holds flat vectors.
     """
     file = Path(path)
     if _suffix(file) == ".npz":
         policy.save(file)
     else:
-        from solver.policy.sarsop_xml import write_policy
-
-        write_policy(policy, file, model=model)
+        write_policy(policy, file, model=model, layout=layout)
 
 
 def load_policy(path: str | os.PathLike[str], model: Model | None = None) -> AlphaVectorPolicy:
@@ -80,8 +86,6 @@ def load_policy(path: str | os.PathLike[str], model: Model | None = None) -> Alp
     if not file.is_file():
         raise ModelFileError("no such file", Location(str(file)))
     if suffix == ".policy":
-        from solver.policy.sarsop_xml import read_policy
-
         return read_policy(file, model)
     policy = AlphaVectorPolicy.load(file)
     if model is not None:

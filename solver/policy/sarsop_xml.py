@@ -35,6 +35,13 @@ declaration order, so flat state ``s`` is the pair ``(x(s), y(s))`` of its digit
   the flat vectors' value at ``b0`` and one Bellman backup of them at ``b0``
   (:func:`one_step_value`), after which ``x`` is known where it is observed.
 
+**Which layout.** SARSOP reads a ``.pomdp`` flat and a POMDPX with ``fullyObs`` variables as
+a MOMDP, and checks a policy file against that: ``pomdpsim delivery.pomdp`` stops with
+"Vector length does not match problem unobserved state size" on a MOMDP-layout policy, and
+pomdp_py (flat only) with "shapes (48,) and (16,) not aligned". So the layout follows the
+model file the policy is for (:func:`policy_layout`; ``pomdpc solve -o`` passes its MODEL,
+``--policy-layout`` overrides). :func:`read_policy` accepts both layouts.
+
 Examples
 --------
 >>> import tempfile, pathlib
@@ -66,7 +73,54 @@ from compiler.ir.model import Model
 from solver.policy.alpha import AlphaVectorPolicy
 from solver.policy.momdp import MomdpLayout
 
+#: ``"flat"``: one vector entry per state (what SARSOP reads for a ``.pomdp``, and pomdp_py);
+#: ``"momdp"``: SARSOP's split by the fully observed variables (what it reads for a POMDPX
+#: declaring them ``fullyObs``); ``"auto"``: :func:`policy_layout` decides.
 Layout = Literal["auto", "flat", "momdp"]
+
+
+def policy_layout(
+    model: Model, model_file: str | os.PathLike[str] | None = None
+) -> Literal["flat", "momdp"]:
+    """The layout SARSOP's tools (and pomdp_py) accept on the model file a policy is for.
+
+    SARSOP reads a ``.pomdp`` as a flat POMDP, so its policies there have one entry per
+    state; it reads a POMDPX with ``fullyObs`` variables as a MOMDP, whose policies are split
+    by the observed part. The layout is therefore a property of the file, not of the model:
+    a ``.pomdp`` export of a model with observed variables needs flat vectors.
+
+    Parameters
+    ----------
+    model : Model
+    model_file : path-like, optional
+        The file the policy is for (``pomdpc solve`` passes its MODEL): MOMDP for a
+        ``.pomdpx`` when the model has observed variables, flat for anything else (a
+        ``.pomdp``; a ``.yaml`` or ``.npz`` no outside tool reads, whose ``.pomdp`` export and
+        pomdp_py need flat vectors). Without it, the format the model was read from
+        (``metadata["format"]``) decides the same way, and a model not read from a file
+        (compiled, built in memory) gets the MOMDP layout when it has observed variables,
+        as pomdpsol writes it for their POMDPX export.
+
+    Returns
+    -------
+    {"flat", "momdp"}
+        ``"momdp"`` only for a model with observed variables.
+
+    Examples
+    --------
+    >>> from compiler.ir.space import FactoredSpace, Variable
+    >>> S = FactoredSpace([Variable("door", ("open", "shut"), observed=True)])
+    >>> Z = FactoredSpace.flat(["open", "shut"], "seen")
+    >>> m = Model(S, FactoredSpace.flat(["go"], "action"), Z, [np.eye(2)], [np.eye(2)],
+    ...           np.zeros((2, 1)), [1.0, 0.0], 0.9)
+    >>> policy_layout(m, "door.pomdpx"), policy_layout(m, "door.pomdp"), policy_layout(m)
+    ('momdp', 'flat', 'momdp')
+    """
+    if not model.observed_variables:
+        return "flat"
+    if model_file is not None:
+        return "momdp" if Path(model_file).suffix.lower() == ".pomdpx" else "flat"
+    return "flat" if model.metadata.get("format") == "pomdp" else "momdp"
 
 
 # -- writing -------------------------------------------------------------------------------
@@ -113,8 +167,10 @@ def write_policy(
         Checks the vector length and names the model in the file; needed for the MOMDP
         layout.
     layout : {"auto", "flat", "momdp"}
-        ``"auto"`` writes the MOMDP layout when ``model`` has fully observed variables (as
-        SARSOP does for such a ``.pomdpx``), else the flat one (as for a ``.pomdp``).
+        ``"auto"``: :func:`policy_layout` of ``model`` (flat for a model read from a
+        ``.pomdp``, MOMDP for one with observed variables read from a POMDPX or not read from
+        a file); to write for a given model file pass ``policy_layout(model, file)``.
+        ``"momdp"`` on a model without observed variables is the flat layout.
 
     Examples
     --------
@@ -137,7 +193,9 @@ def write_policy(
     split = MomdpLayout.of(model) if model is not None else None
     if layout == "momdp" and split is None:
         raise ValueError("the MOMDP layout needs the model (which variables are observed)")
-    momdp = split is not None and not split.is_flat and layout in ("auto", "momdp")
+    if layout == "auto" and model is not None:
+        layout = policy_layout(model)
+    momdp = split is not None and not split.is_flat and layout == "momdp"
     if momdp:
         assert split is not None
         rows = _momdp_rows(policy, split)
