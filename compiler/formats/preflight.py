@@ -2,11 +2,13 @@
 
 Storm reads DRN rows without summing them, pyRDDLGym checks a ``Discrete`` only on the branch
 it samples, and classical planners never see probabilities at all, so a broken model would
-be exported silently. :func:`require_well_formed` refuses it with the first offending row.
+be exported silently. :func:`require_well_formed` refuses it with the first error of
+:func:`compiler.ir.check.check_model`.
 
-Rows within Cassandra's tolerance of 1 (the classic benchmarks hold rows such as
-``0.066667 * 15``) are accepted, and :func:`normalised` rescales them to sum to 1 in double
-precision, which pyRDDLGym (``np.allclose``) and pypddl (sum at most 1) need.
+Rows within the ``typed`` tolerance of :data:`compiler.ir.check.TOLERANCES` (the classic
+benchmarks hold rows such as ``0.066667 * 15``) are accepted, and :func:`normalised` rescales
+them to sum to 1 in double precision, which pyRDDLGym (``np.allclose``) and pypddl (sum at
+most 1) need.
 
 Examples
 --------
@@ -20,8 +22,8 @@ Examples
 >>> require_well_formed(m, "rddl")  # doctest: +ELLIPSIS
 Traceback (most recent call last):
 ...
-compiler.errors.ValidationError: error: cannot export to rddl: T[go] row 'b' sums to 0.9, not 1 ...
-"""
+compiler.errors.ValidationError: error: cannot export to rddl: the T row of action 'go' from state 'b' sums to 0.9, not 1 ...
+"""  # noqa: E501
 
 from __future__ import annotations
 
@@ -31,24 +33,15 @@ import numpy as np
 import scipy.sparse as sp
 
 from compiler.errors import ValidationError
+from compiler.ir.check import TOLERANCES, Diagnostic, check_model, errors, row_sums
 from compiler.ir.model import Model
 
-#: Row sums may differ from 1 by this much (Cassandra's parsers, pomdp-solve and SARSOP's).
-ROW_TOLERANCE = 1e-5
-
-
-def _bad_row(matrix: sp.csr_matrix) -> tuple[int, str] | None:
-    """The first row with a negative entry or a sum off 1, and what is wrong with it."""
-    if matrix.nnz and matrix.data.min() < 0:
-        first = int(np.flatnonzero(matrix.data < 0)[0])
-        return int(np.searchsorted(matrix.indptr, first, side="right")) - 1, "has a negative entry"
-    sums = np.asarray(matrix.sum(axis=1)).ravel()
-    bad = np.flatnonzero(np.abs(sums - 1.0) > ROW_TOLERANCE)
-    return (int(bad[0]), f"sums to {float(sums[bad[0]])!r}, not 1") if bad.size else None
+#: Which error an export reports first: rows of T, then of O, then b0, R and the discount.
+REPORT_ORDER = {"T": 0, "O": 1, "b0": 2, "R": 3}
 
 
 def _rescaled(matrix: sp.csr_matrix) -> sp.csr_matrix:
-    sums = np.asarray(matrix.sum(axis=1)).ravel()
+    sums = row_sums(matrix)
     return sp.csr_matrix(sp.diags(1.0 / np.where(sums > 0, sums, 1.0)) @ matrix)
 
 
@@ -78,10 +71,7 @@ def normalised(model: Model, format_name: str) -> Model:
     """
     require_well_formed(model, format_name)
     exact = (
-        all(
-            np.array_equal(np.asarray(m.sum(axis=1)).ravel(), np.ones(m.shape[0]))
-            for m in (*model.T, *model.O)
-        )
+        all(np.array_equal(row_sums(m), np.ones(m.shape[0])) for m in (*model.T, *model.O))
         and float(model.b0.sum()) == 1.0
     )
     if exact:
@@ -114,20 +104,12 @@ def require_well_formed(model: Model, format_name: str) -> None:
     >>> from compiler.ir.examples import valve
     >>> require_well_formed(valve(), "drn")  # silent when the model is fine
     """
-    prefix = f"cannot export to {format_name}: "
-    for kind, mats in (("T", model.T), ("O", model.O)):
-        for a, matrix in enumerate(mats):
-            bad = _bad_row(matrix)
-            if bad is not None:
-                row, problem = bad
-                raise ValidationError(
-                    f"{prefix}{kind}[{model.actions.name(a)}] row "
-                    f"'{model.states.name(row)}' {problem}",
-                    hint="fix the model, e.g. normalise that row",
-                )
-    if abs(float(model.b0.sum()) - 1.0) > ROW_TOLERANCE or model.b0.min() < 0:
-        raise ValidationError(f"{prefix}the initial belief b0 is not a distribution")
-    if not np.all(np.isfinite(model.R)):
-        raise ValidationError(f"{prefix}R holds a non-finite reward")
-    if not 0.0 < model.discount <= 1.0:
-        raise ValidationError(f"{prefix}discount {model.discount} is outside (0, 1]")
+    found = errors(check_model(model, TOLERANCES.typed, reachability=False))
+    if found:
+        first = min(found, key=_report_rank)
+        hint = "fix the model, e.g. normalise that row" if first.table in ("T", "O") else None
+        raise ValidationError(f"cannot export to {format_name}: {first.message}", hint=hint)
+
+
+def _report_rank(diagnostic: Diagnostic) -> int:
+    return REPORT_ORDER.get(diagnostic.table or "", len(REPORT_ORDER))

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from compiler.errors import Location, ScenarioError, did_you_mean
-from compiler.ir.check import TOLERANCES
+from compiler.ir.check import TOLERANCES, off_one
 from compiler.ir.space import SEPARATOR, WILDCARD, FactoredSpace, PatternError, Variable
 from compiler.yaml_lines import YamlNode
 
@@ -215,7 +215,7 @@ def _marginal(variable: Variable, node: YamlNode) -> np.ndarray:
                 raise ScenarioError(f"{exc.message} in the {what}", location, exc.hint) from None
             out[index] = prob.as_number(f"probability of '{value}'", 0.0, 1.0)
         total = float(out.sum())
-        if abs(total - 1.0) > TOLERANCES.exact:  # written by the user in pomdpc's own format
+        if off_one(total, TOLERANCES.exact):  # written by the user in pomdpc's own format
             raise node.error(f"{what} sums to {total:.12g}, not 1", "make the probabilities add up")
         return out
     allowed = [

@@ -81,13 +81,14 @@ def read(path: str | os.PathLike[str]) -> Model:
     ------
     ModelFileError
         ``FILE:LINE:COL`` of the first problem: a syntax error, an unknown name, an index out
-        of range, a row or start belief not summing to 1 (tolerance 1e-5), a missing file.
+        of range, a row or start belief not summing to 1 (``TOLERANCES.typed`` of
+        :mod:`compiler.ir.check`), a missing file.
 
     Warns
     -----
     PomdpcWarning
         For quirks accepted: discount 1.0, ``values: rewards``, a start belief off by more
-        than 1e-9 (renormalised), states with empty rows, ``start: N``.
+        than ``TOLERANCES.exact`` (renormalised), states with empty rows, ``start: N``.
 
     Examples
     --------

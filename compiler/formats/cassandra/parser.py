@@ -43,13 +43,10 @@ from compiler.formats.cassandra.lexer import (
     tokenize,
 )
 from compiler.formats.cassandra.tables import ALL, ProbabilityTable, RewardTable
+from compiler.ir.check import TOLERANCES, off_one, row_sum_message, row_sums
 
 #: how a space's elements are named when the file gives only a count
 COUNT_PREFIX = {"states": "s", "actions": "a", "observations": "o"}
-#: a row or start vector may miss 1 by this much (pomdp-solve's and SARSOP's tolerance)
-SUM_TOLERANCE = 1e-5
-#: a start belief further than this from 1 is renormalised (with a warning)
-RENORMALISE_TOLERANCE = 1e-9
 
 
 @dataclass
@@ -431,9 +428,9 @@ class CassandraParser:
 
     def _check_start(self, at: int) -> None:
         total = float(self.b0.sum())
-        if abs(total - 1.0) > SUM_TOLERANCE:
+        if off_one(total, TOLERANCES.typed):  # a typed-in file: 1e-5 like pomdp-solve, SARSOP
             raise self.error(f"the start belief sums to {total!r}, not 1", at)
-        if abs(total - 1.0) > RENORMALISE_TOLERANCE:
+        if off_one(total, TOLERANCES.exact):  # beyond float rounding: renormalise, warn
             self.warn(
                 f"the start belief sums to {total:.9g}; renormalised to 1",
                 at,
@@ -572,17 +569,17 @@ class CassandraParser:
         states, actions = self.names["states"], self.names["actions"]
         empty: dict[int, list[int]] = {}
         for a, matrix in enumerate(matrices):
-            sums = np.asarray(matrix.sum(axis=1)).ravel()
-            bad = np.flatnonzero((np.abs(sums - 1.0) > SUM_TOLERANCE) & (sums != 0.0))
+            sums = row_sums(matrix)
+            bad = np.flatnonzero(off_one(sums, TOLERANCES.typed) & (sums != 0.0))
             if bad.size:
                 s = int(bad[0])
                 k = table.last_statement(a, s)
                 more = f" ({bad.size - 1} more rows of this action too)" if bad.size > 1 else ""
                 raise self.error(
-                    f"the {kind} row of action '{actions[a]}', state '{states[s]}' sums to "
-                    f"{float(sums[s])!r}, not 1{more}",
+                    row_sum_message(kind, actions[a], states[s], float(sums[s])) + more,
                     self.statements[k],
-                    f"the probabilities over {cols} must add up to 1 (tolerance {SUM_TOLERANCE})",
+                    f"the probabilities over {cols} must add up to 1 "
+                    f"(tolerance {TOLERANCES.typed})",
                 )
             for s in np.flatnonzero(sums == 0.0):
                 empty.setdefault(int(s), []).append(a)

@@ -24,11 +24,10 @@ from compiler.errors import Location, ModelFileError, PomdpcWarning, did_you_mea
 from compiler.formats.cassandra.tables import coo_arrays, support_triples
 from compiler.formats.pomdpx.factors import DASH, STAR, FactorTable, expand, missing_rows
 from compiler.formats.pomdpx.xml_tree import Element
+from compiler.ir.check import TOLERANCES, off_one
 
 #: how NumValues names its values, by kind of variable (SARSOP's convention)
 NUMBERED_PREFIX = {"state": "s", "obs": "o", "action": "a"}
-#: a factor row may miss 1 by this much before a warning (SARSOP warns beyond 1e-6)
-SUM_TOLERANCE = 1e-5
 SOURCE = "__source"  # digits slot holding the flat index an expansion started from
 
 
@@ -308,7 +307,8 @@ class PomdpxReader:
         self, table: FactorTable, element: Element, child: str, parents: list[str]
     ) -> None:
         keys, sums = table.row_sums()
-        bad = np.flatnonzero(np.abs(sums - 1.0) > SUM_TOLERANCE)
+        # a typed-in file: warn beyond the typed tolerance (SARSOP itself warns beyond 1e-6)
+        bad = np.flatnonzero(off_one(sums, TOLERANCES.typed))
         if bad.size:
             where = self._describe(parents, table.decode_row(int(keys[bad[0]])))
             self.warn(

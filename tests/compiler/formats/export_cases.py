@@ -116,7 +116,7 @@ def refused(model: Model, write, path) -> bool:
     """True (after checking ``write`` refuses it) for a model no exporter may write."""
     if exportable(model):
         return False
-    with pytest.raises(ValidationError, match="sums to 0.0, not 1"):
+    with pytest.raises(ValidationError, match="sums to 0, not 1"):
         write(model, path)
     return True
 

@@ -94,7 +94,9 @@ def test_every_scenario_and_benchmark_is_accepted_by_storm(path, tmp_path):
 def test_malformed_model_is_refused_before_writing(tmp_path):
     model = tiger()
     model.T[0] = model.T[0] * 0.5
-    with pytest.raises(ValidationError, match=r"T\[listen\] row 'tiger-left' sums to 0.5"):
+    with pytest.raises(
+        ValidationError, match=r"the T row of action 'listen' from state 'tiger-left' sums to 0.5"
+    ):
         drn.write(model, tmp_path / "bad.drn")
     assert not (tmp_path / "bad.drn").exists()
 
