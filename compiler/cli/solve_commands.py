@@ -98,7 +98,7 @@ def run_solve(args: argparse.Namespace) -> int:
         display.final()
     if args.output:
         from solver.policy.files import save_policy
-        from solver.policy.sarsop_xml import policy_layout
+        from solver.policy.momdp import policy_layout
 
         layout = args.policy_layout
         if layout == "auto":  # decided by the file the user gave, not by the model

@@ -22,7 +22,8 @@ from pathlib import Path
 from compiler.errors import Location, ModelFileError, did_you_mean
 from compiler.ir.model import Model
 from solver.policy.alpha import AlphaVectorPolicy
-from solver.policy.sarsop_xml import Layout, read_policy, write_policy
+from solver.policy.momdp import Layout
+from solver.policy.sarsop_xml import read_policy, write_policy
 
 #: Policy file extensions and what they hold.
 POLICY_FORMATS = {".npz": "pomdpc alpha vectors", ".policy": "SARSOP XML"}
@@ -58,7 +59,7 @@ def save_policy(
     model : Model, optional
         Passed to :func:`solver.policy.sarsop_xml.write_policy` (size check, MOMDP layout).
     layout : {"auto", "flat", "momdp"}
-        The vector layout of a ``.policy`` file (:func:`~solver.policy.sarsop_xml.policy_layout`
+        The vector layout of a ``.policy`` file (:func:`~solver.policy.momdp.policy_layout`
         gives the one a model file needs); an ``.npz`` always holds flat vectors.
     """
     file = Path(path)

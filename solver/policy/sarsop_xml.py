@@ -39,8 +39,8 @@ declaration order, so flat state ``s`` is the pair ``(x(s), y(s))`` of its digit
 a MOMDP, and checks a policy file against that: ``pomdpsim delivery.pomdp`` stops with
 "Vector length does not match problem unobserved state size" on a MOMDP-layout policy, and
 pomdp_py (flat only) with "shapes (48,) and (16,) not aligned". So the layout follows the
-model file the policy is for (:func:`policy_layout`; ``pomdpc solve -o`` passes its MODEL,
-``--policy-layout`` overrides). :func:`read_policy` accepts both layouts.
+model file the policy is for (:func:`~solver.policy.momdp.policy_layout`; ``pomdpc solve -o``
+passes its MODEL, ``--policy-layout`` overrides). :func:`read_policy` accepts both layouts.
 
 Examples
 --------
@@ -62,7 +62,6 @@ import os
 import xml.parsers.expat
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -71,57 +70,7 @@ from compiler.atomic import atomic_text
 from compiler.errors import Location, ModelFileError
 from compiler.ir.model import Model
 from solver.policy.alpha import AlphaVectorPolicy
-from solver.policy.momdp import MomdpLayout
-
-#: ``"flat"``: one vector entry per state (what SARSOP reads for a ``.pomdp``, and pomdp_py);
-#: ``"momdp"``: SARSOP's split by the fully observed variables (what it reads for a POMDPX
-#: declaring them ``fullyObs``); ``"auto"``: :func:`policy_layout` decides.
-Layout = Literal["auto", "flat", "momdp"]
-
-
-def policy_layout(
-    model: Model, model_file: str | os.PathLike[str] | None = None
-) -> Literal["flat", "momdp"]:
-    """The layout SARSOP's tools (and pomdp_py) accept on the model file a policy is for.
-
-    SARSOP reads a ``.pomdp`` as a flat POMDP, so its policies there have one entry per
-    state; it reads a POMDPX with ``fullyObs`` variables as a MOMDP, whose policies are split
-    by the observed part. The layout is therefore a property of the file, not of the model:
-    a ``.pomdp`` export of a model with observed variables needs flat vectors.
-
-    Parameters
-    ----------
-    model : Model
-    model_file : path-like, optional
-        The file the policy is for (``pomdpc solve`` passes its MODEL): MOMDP for a
-        ``.pomdpx`` when the model has observed variables, flat for anything else (a
-        ``.pomdp``; a ``.yaml`` or ``.npz`` no outside tool reads, whose ``.pomdp`` export and
-        pomdp_py need flat vectors). Without it, the format the model was read from
-        (``metadata["format"]``) decides the same way, and a model not read from a file
-        (compiled, built in memory) gets the MOMDP layout when it has observed variables,
-        as pomdpsol writes it for their POMDPX export.
-
-    Returns
-    -------
-    {"flat", "momdp"}
-        ``"momdp"`` only for a model with observed variables.
-
-    Examples
-    --------
-    >>> from compiler.ir.space import FactoredSpace, Variable
-    >>> S = FactoredSpace([Variable("door", ("open", "shut"), observed=True)])
-    >>> Z = FactoredSpace.flat(["open", "shut"], "seen")
-    >>> m = Model(S, FactoredSpace.flat(["go"], "action"), Z, [np.eye(2)], [np.eye(2)],
-    ...           np.zeros((2, 1)), [1.0, 0.0], 0.9)
-    >>> policy_layout(m, "door.pomdpx"), policy_layout(m, "door.pomdp"), policy_layout(m)
-    ('momdp', 'flat', 'momdp')
-    """
-    if not model.observed_variables:
-        return "flat"
-    if model_file is not None:
-        return "momdp" if Path(model_file).suffix.lower() == ".pomdpx" else "flat"
-    return "flat" if model.metadata.get("format") == "pomdp" else "momdp"
-
+from solver.policy.momdp import Layout, MomdpLayout, policy_layout
 
 # -- writing -------------------------------------------------------------------------------
 

@@ -16,7 +16,7 @@ from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
 from compiler.ir.testing_models import tiger
 from solver.policy.files import load_policy, save_policy
-from solver.policy.sarsop_xml import policy_layout
+from solver.policy.momdp import policy_layout
 from solver.solve import solve
 
 DELIVERY = Path(__file__).resolve().parents[3] / "scenarios" / "delivery.yaml"
