@@ -42,6 +42,9 @@ nothing about who wrote it; the layer that has the ops adds the writers
 (:func:`compiler.scenario.check.explain_rows`, which replays them with
 :func:`compiler.lower.trace.row_writers`).
 
+Why this module is long: it is the one checker by design (issue 10), so every check, its
+messages and the tolerance table live together; about half of its lines are docstrings.
+
 Examples
 --------
 >>> import numpy as np
