@@ -74,7 +74,9 @@ def read(path: str | os.PathLike[str]) -> Model:
         States as a :class:`FactoredSpace` with one variable per ``<StateVar>`` (declaration
         order, last fastest, ``observed`` from ``fullyObs``), named after ``vnamePrev`` /
         ``vnameCurr`` without their ``_0`` / ``_1``; one observation variable per
-        ``<ObsVar>``; the spaces of a ``pomdpc-names:`` description when the file has one.
+        ``<ObsVar>``, then one per ``fullyObs`` variable the ``<ObsFunction>`` does not
+        reveal (:func:`fold_unrevealed`, listed in ``metadata["folded_into_observations"]``);
+        the spaces of a ``pomdpc-names:`` description when the file has one.
 
     Raises
     ------
