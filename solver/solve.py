@@ -77,7 +77,8 @@ class Solver(Protocol):
         AlphaVectorPolicy
             With ``lower`` and ``upper`` at the initial belief, ``history`` (a
             :class:`~solver.policy.alpha.BoundsHistory` of the run) and ``info`` holding at
-            least ``"seconds"`` (the solving time), which the benchmarks read.
+            least ``"seconds"`` (the run's time, on the clock of ``history``), which the
+            benchmarks read.
         """
         ...
 
