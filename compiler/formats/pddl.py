@@ -40,6 +40,9 @@ self-loop's mass is PPDDL's implicit "no change". Costs use ``:action-costs`` as
 (``pypddl`` refuses ``:rewards``), and the probabilities are nudged down in the last bit
 where needed so that their sum never exceeds 1 (``pypddl`` refuses a sum above 1).
 
+Why this module is long: the PDDL and PPDDL writers share the naming, the determinisation,
+the costs and the goal, which are most of the module; a third of it is this description.
+
 Examples
 --------
 >>> from compiler.ir.examples import valve

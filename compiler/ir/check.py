@@ -65,7 +65,6 @@ from typing import Literal
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.csgraph import breadth_first_order
 
 from compiler.errors import Location, ValidationError
 from compiler.ir.model import Model
@@ -469,6 +468,10 @@ def reachable_states(model: Model) -> np.ndarray:
     targets.append(start)
     rows, cols = np.concatenate(sources), np.concatenate(targets)
     graph = sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n + 1, n + 1))
+    # Imported here: scipy.sparse.csgraph loads scipy.linalg (~0.2 s), which every reader
+    # would otherwise pay through this module, although only validation walks the graph.
+    from scipy.sparse.csgraph import breadth_first_order
+
     order = breadth_first_order(graph, n, directed=True, return_predecessors=False)
     mask = np.zeros(n + 1, dtype=bool)
     mask[order] = True

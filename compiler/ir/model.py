@@ -42,6 +42,8 @@ from typing import Any, Literal
 import numpy as np
 import scipy.sparse as sp
 
+from compiler.atomic import atomic_path
+from compiler.errors import Location, ModelFileError
 from compiler.ir.space import FactoredSpace
 
 FORMAT_VERSION = 1
@@ -189,8 +191,6 @@ class Model:
     # -- persistence -----------------------------------------------------------------
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the model losslessly as ``.npz`` (arrays) with a JSON header, atomically."""
-        from compiler.atomic import atomic_path
-
         arrays: dict[str, np.ndarray] = {"R": self.R, "b0": self.b0}
         for kind, mats in (("T", self.T), ("O", self.O)):
             for a, m in enumerate(mats):
@@ -221,8 +221,6 @@ class Model:
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Model:
         """Read a model written by :meth:`save`."""
-        from compiler.errors import Location, ModelFileError
-
         try:
             data = np.load(Path(path), allow_pickle=False)
             header = json.loads(bytes(data["header"]).decode("utf-8"))

@@ -1,1 +1,1 @@
-"""Value bounds: initial bounds, the alpha-vector lower bound, the sawtooth and grid upper bounds."""
+"""Value bounds: initial bounds, the alpha-vector lower bound, sawtooth and grid upper bounds."""

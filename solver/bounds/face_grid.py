@@ -23,8 +23,11 @@ partially observed Markov decision processes"):
    weights are a fixed sparse matrix, so a sweep is one product; every iterate is a valid
    bound, and it converges because the operator is a contraction.
 
-The search (:mod:`solver.search.engine`) takes the minimum of this bound and the sawtooth at every
-new edge.
+The search (:mod:`solver.search.engine`) takes the minimum of this bound and the sawtooth at
+every new edge.
+
+Why this module is long: the four steps above build one bound and share its face and grid
+arrays; a third of the module is their description.
 
 Examples
 --------

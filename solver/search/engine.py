@@ -1,14 +1,19 @@
 """Heuristic search in belief space with two bounds: the engine under HSVI and SARSOP.
 
-:class:`BoundSearch` owns the lower bound (an :class:`~solver.bounds.alpha_set.AlphaSet` started from
-the blind policies), the upper bound (a :class:`~solver.bounds.sawtooth.SawtoothBound` started from
-the fast-informed bound) and the :class:`~solver.search.belief_tree.BeliefTree`. It provides the two
-backups at a node (solvers.md §2) and the anytime loop; subclasses decide where trials go
+:class:`BoundSearch` owns the lower bound (an :class:`~solver.bounds.alpha_set.AlphaSet`
+started from the blind policies), the upper bound (a
+:class:`~solver.bounds.sawtooth.SawtoothBound` started from the fast-informed bound) and the
+:class:`~solver.search.belief_tree.BeliefTree`. It provides the two backups at a node
+(solvers.md §2) and the anytime loop; subclasses decide where trials go
 (:meth:`BoundSearch.trial`).
 
 Backups are incremental: an edge's lower bound is refreshed by scanning only the alpha
 vectors added since the node was last backed up, and its upper bound only the newer
 belief-value pairs. Only one alpha is built per lower-bound backup, for the best action.
+
+Why this module is long: :class:`BoundSearch` is one class whose backups, refreshes and
+pruning share the same struct-of-arrays stores in the solver's hot loop; split across modules
+they would pass those stores back and forth.
 
 Examples
 --------

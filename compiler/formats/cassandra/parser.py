@@ -11,8 +11,9 @@ entry (:mod:`compiler.formats.cassandra.tables`), ``reset`` sets a row to the st
 ``O`` is indexed by the end state, and rewards given per ``(s, a, s', z)`` are folded into
 ``R(s, a)``.
 
-The grammar is one class (hence the module's length); its tokens live in
-:mod:`compiler.formats.cassandra.lexer` and its tables in :mod:`compiler.formats.cassandra.tables`.
+Why this module is long: the grammar is one recursive-descent class whose productions call one
+another; its tokens live in :mod:`compiler.formats.cassandra.lexer` and its tables in
+:mod:`compiler.formats.cassandra.tables`.
 
 Examples
 --------
