@@ -177,7 +177,7 @@ def make_env(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> env = gymnasium.make(ENV_ID, model=tiger())
     >>> env.spec.max_episode_steps, env.spec.entry_point
     (283, 'runtime.gym:make_env')

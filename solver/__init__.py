@@ -17,7 +17,7 @@ The attribute ``solver.solve`` is the function; the module is ``sys.modules["sol
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> policy = solve(tiger(), "hsvi", timeout=5.0)
 >>> round(simulate(tiger(), policy, episodes=200, seed=0).mean) >= 15
 True

@@ -21,7 +21,7 @@ The number of vectors can grow exponentially with the horizon, so this is for ti
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> model = tiger()
 >>> policy = exact_value_iteration(model, horizon=2)
 >>> round(policy.value(model.b0), 4), model.actions.name(policy.action(model.b0))
@@ -97,7 +97,7 @@ def backup(
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> new, actions = backup(tiger(), np.zeros((1, 2)))  # horizon 1: the immediate rewards
     >>> new.tolist(), actions.tolist()
     ([[-1.0, -1.0], [-100.0, 10.0], [10.0, -100.0]], [0, 1, 2])
@@ -165,7 +165,7 @@ def exact_value_iteration(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> model = tiger(discount=0.75)
     >>> policy = exact_value_iteration(model, epsilon=1e-4)
     >>> round(policy.value(model.b0), 3), policy.info["converged"]

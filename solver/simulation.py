@@ -17,7 +17,7 @@ node per episode instead of a belief.
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> from solver.policy.alpha import AlphaVectorPolicy
 >>> import numpy as np
 >>> always_listen = AlphaVectorPolicy(np.zeros((1, 2)), [0])
@@ -85,7 +85,7 @@ class BatchFilter:
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> BatchFilter(tiger()).update(np.full((2, 2), 0.5), [0, 0], [0, 1])
     array([[0.85, 0.15],
            [0.15, 0.85]])
@@ -113,7 +113,7 @@ class BatchFilter:
         Examples
         --------
         >>> import numpy as np
-        >>> from compiler.ir.testing_models import tiger
+        >>> from compiler.ir.examples import tiger
         >>> BatchFilter(tiger()).condition(np.full((1, 2), 0.5), np.array([0])).tolist()
         [[0.5, 0.5]]
         """
@@ -314,7 +314,7 @@ def initial_value(model: Model, policy: Policy) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> from solver.policy.alpha import AlphaVectorPolicy
     >>> initial_value(tiger(), AlphaVectorPolicy(np.array([[19.3711, 19.3711]]), [0]))
     19.3711
@@ -333,7 +333,7 @@ def default_horizon(model: Model, tail: float = 1e-3) -> int:
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> default_horizon(tiger())
     283
     """
@@ -383,7 +383,7 @@ def simulate(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> from solver.policy.alpha import AlphaVectorPolicy
     >>> import numpy as np
     >>> open_left = AlphaVectorPolicy(np.zeros((1, 2)), [1])

@@ -7,7 +7,7 @@ products) joins by following the protocol and adding itself to :data:`METHODS`.
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> policy = solve(tiger(), "sarsop", timeout=10.0)
 >>> round(policy.lower, 2), policy.upper - policy.lower <= 1e-3, policy.method
 (19.37, True, 'sarsop')
@@ -44,7 +44,7 @@ class Solver(Protocol):
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> solver: Solver = METHODS["hsvi"](tiger(), seed=0, progress=None)
     >>> solver.run(timeout=5.0, target_gap=1e-2).method
     'hsvi'

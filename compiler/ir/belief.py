@@ -33,7 +33,7 @@ same model again and again (it converts each action's matrices once).
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> b, p = update(tiger(), np.array([0.5, 0.5]), 0, 0)  # listen, hear the tiger left
 >>> b.round(2).tolist(), round(p, 2)
 ([0.85, 0.15], 0.5)
@@ -171,7 +171,7 @@ def update(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> b, p = update(tiger(), np.array([0.5, 0.5]), 0, 1)        # hear the tiger right
     >>> b.round(2).tolist(), round(p, 2)
     ([0.15, 0.85], 0.5)
@@ -199,7 +199,7 @@ class BayesFilter:
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> posterior, evidence = BayesFilter(tiger()).update(np.full((2, 2), 0.5), 0, [0, 1])
     >>> posterior
     array([[0.85, 0.15],

@@ -33,7 +33,7 @@ Examples
 --------
 >>> from solver.kernels.solver_model import SolverModel
 >>> from solver.bounds.initial import fast_informed_bound
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> sm = SolverModel(tiger())
 >>> grid = FaceGrid.build(sm, fast_informed_bound(sm), point_budget=100)
 >>> grid.num_faces, grid.num_points  # tiger beliefs keep both states: one face
@@ -98,7 +98,7 @@ def support_closure(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import doorbell
+    >>> from compiler.ir.examples import doorbell
     >>> sm = SolverModel(doorbell(ring_if_present=0.5))  # half the visitors ring
     >>> [face.tolist() for face in support_closure(sm, np.array([0]))]
     [[0], [1], [0, 1]]

@@ -11,7 +11,7 @@ stopping early (on a tolerance or an iteration cap) still gives a valid bound (s
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> from solver.kernels.solver_model import SolverModel
 >>> sm = SolverModel(tiger())
 >>> low = blind_lower_bound(sm)
@@ -52,7 +52,7 @@ def blind_lower_bound(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> round(float(blind_lower_bound(SolverModel(tiger()))[0, 0]), 3)  # listen forever
     -20.0
     """
@@ -80,7 +80,7 @@ def mdp_upper_bound(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> q = mdp_upper_bound(SolverModel(tiger()))
     >>> round(float(q[0].max()), 1)  # always open the right door: 10 / (1 - 0.95)
     200.0
@@ -141,7 +141,7 @@ def fast_informed_bound(
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> fib = fast_informed_bound(SolverModel(tiger()))
     >>> bool(fib.max(axis=0)[0] < mdp_upper_bound(SolverModel(tiger()))[0].max())
     True

@@ -15,7 +15,7 @@ quantities a backup sums need no division.
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> sm = SolverModel.from_model(tiger())
 >>> idx, vals = sparse_belief(sm.b0)
 >>> succ = sm.successors(idx, vals)
@@ -265,7 +265,7 @@ class SolverModel:
 
         Examples
         --------
-        >>> from compiler.ir.testing_models import tiger
+        >>> from compiler.ir.examples import tiger
         >>> sm = SolverModel.from_model(tiger())
         >>> alpha = sm.backup_alpha(0, np.zeros((2, 1)), np.zeros(2, dtype=np.int64))
         >>> alpha.tolist()  # listening costs 1 whatever comes after a zero vector

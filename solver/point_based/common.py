@@ -7,7 +7,7 @@ upper`` can be checked for every method.
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> from solver.kernels.solver_model import SolverModel, sparse_belief
 >>> run = PointBasedRun(tiger())
 >>> alpha, action, value = point_backup(run.sm, run.gamma, *sparse_belief(run.sm.b0))

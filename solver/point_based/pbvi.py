@@ -7,7 +7,7 @@ action and the one farthest (L1) from the set is added, which roughly doubles th
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> policy = PBVI(tiger()).run(timeout=5.0, target_gap=1e-3)
 >>> bool(19.0 < policy.lower <= 19.3711 <= policy.upper)  # the grid bound: 19.37137
 True

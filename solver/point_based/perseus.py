@@ -7,7 +7,7 @@ every belief in ``B`` is at least as good as before, so the value at every ``b``
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> policy = Perseus(tiger(), num_beliefs=200).run(timeout=5.0, target_gap=1e-3)
 >>> bool(19.0 < policy.lower <= 19.3711 <= policy.upper)  # the grid bound: 19.37137
 True
@@ -41,7 +41,7 @@ def random_beliefs(run: PointBasedRun, count: int, horizon: int) -> list[np.ndar
 
     Examples
     --------
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> run = PointBasedRun(tiger())
     >>> beliefs = random_beliefs(run, 5, horizon=10)
     >>> len(beliefs), beliefs[0].tolist()

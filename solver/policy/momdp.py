@@ -11,7 +11,7 @@ a policy is for needs.
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> MomdpLayout.of(tiger()).is_flat
 True
 """

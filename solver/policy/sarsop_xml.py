@@ -433,7 +433,7 @@ def one_step_value(model: Model, vectors: np.ndarray, belief: np.ndarray) -> flo
     Examples
     --------
     >>> import numpy as np
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> listen_forever = np.full((1, 2), -20.0)
     >>> one_step_value(tiger(), listen_forever, np.array([0.5, 0.5]))
     -20.0

@@ -9,7 +9,7 @@ the child's lower bound, its best alpha and its upper bound (all already multipl
 Examples
 --------
 >>> from solver.kernels.solver_model import SolverModel
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> tree = BeliefTree(SolverModel(tiger()))
 >>> root = tree.add_belief(*tree.model_beliefs_root())
 >>> tree.expand(root).joint.shape
@@ -42,7 +42,7 @@ def self_loops(idx: np.ndarray, vals: np.ndarray, succ: Successors) -> np.ndarra
     Examples
     --------
     >>> from solver.kernels.solver_model import SolverModel
-    >>> from compiler.ir.testing_models import tiger
+    >>> from compiler.ir.examples import tiger
     >>> sm = SolverModel(tiger())
     >>> idx, vals = np.array([0, 1]), np.array([0.5, 0.5])
     >>> self_loops(idx, vals, sm.successors(idx, vals)).tolist()  # opening resets the tiger
@@ -213,7 +213,7 @@ class BeliefTree:
         Examples
         --------
         >>> from solver.kernels.solver_model import SolverModel
-        >>> from compiler.ir.testing_models import tiger
+        >>> from compiler.ir.examples import tiger
         >>> tree = BeliefTree(SolverModel(tiger()))
         >>> root = tree.add_belief(*tree.model_beliefs_root())
         >>> _ = tree.expand(root)

@@ -17,7 +17,7 @@ they would pass those stores back and forth.
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> search = BoundSearch(tiger())
 >>> search.lower_root() <= 19.3711 <= search.upper_root()
 True

@@ -17,7 +17,7 @@ is not swept: its values must stay those of the alpha vectors the policy returns
 Examples
 --------
 >>> from solver.search.hsvi import HSVI
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> search = HSVI(tiger())
 >>> for _ in range(5):
 ...     search.trial()

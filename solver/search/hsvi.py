@@ -9,7 +9,7 @@ the sawtooth interpolation over the fast-informed bound (:mod:`solver.bounds.saw
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> policy = HSVI(tiger()).run(timeout=10.0, target_gap=1e-3)
 >>> abs(policy.lower - 19.3711) < 0.01 and policy.upper - policy.lower <= 1e-3
 True

@@ -13,7 +13,7 @@ Kurniawati, Hsu & Lee (2008), as implemented in AdaCompNUS/sarsop (solvers.md §
 
 Examples
 --------
->>> from compiler.ir.testing_models import tiger
+>>> from compiler.ir.examples import tiger
 >>> policy = SARSOP(tiger()).run(timeout=10.0, target_gap=1e-3)
 >>> abs(policy.lower - 19.3711) < 0.01 and policy.upper - policy.lower <= 1e-3
 True

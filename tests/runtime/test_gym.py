@@ -19,7 +19,7 @@ gymnasium = pytest.importorskip("gymnasium")
 from gymnasium.utils.env_checker import check_env  # noqa: E402
 
 import runtime.gym  # noqa: E402
-from compiler.ir import testing_models  # noqa: E402
+from compiler.ir import examples  # noqa: E402
 from compiler.ir.model import Model  # noqa: E402
 from compiler.ir.space import FactoredSpace  # noqa: E402
 from runtime.gym import ENTRY_POINT, ENV_ID, PomdpEnv, make_env  # noqa: E402
@@ -170,7 +170,7 @@ def test_episodes_truncate_at_the_models_horizon(tiger_npz):
     env = gymnasium.make(MODULE_ID, model=str(tiger_npz))
     assert env.spec.max_episode_steps == horizon == 283
     assert episode_lengths(env) == [(horizon, False, True)] * 3
-    faster = testing_models.tiger(discount=0.5)
+    faster = examples.tiger(discount=0.5)
     shorter = gymnasium.make(ENV_ID, model=faster)
     assert shorter.spec.max_episode_steps == default_horizon(faster) < horizon
     assert episode_lengths(shorter, 1) == [(default_horizon(faster), False, True)]
@@ -206,7 +206,7 @@ def test_the_made_env_spec_round_trips(tiger_npz):
 
 
 def test_an_undiscounted_model_runs_untruncated_unless_asked():
-    undiscounted = testing_models.tiger(discount=1.0)
+    undiscounted = examples.tiger(discount=1.0)
     assert isinstance(make_env(undiscounted), PomdpEnv)
     env = gymnasium.make(ENV_ID, model=undiscounted, max_episode_steps=4)
     assert env.spec.max_episode_steps == 4

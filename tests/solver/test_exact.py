@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 import pytest
 
-from compiler.ir.testing_models import TIGER_VALUE, random_model, tiger
+from compiler.ir.examples import TIGER_VALUE, random_model, tiger
 from solver.exact import ExactSolverLimit, backup, exact_value_iteration
 from tests.conftest import BENCHMARK_MODELS, needs_shared
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from compiler.ir.belief import update as belief_update
-from compiler.ir.testing_models import TIGER_VALUE, random_model, tiger
+from compiler.ir.examples import TIGER_VALUE, random_model, tiger
 from solver.exact import exact_value_iteration
 from solver.policy.alpha import AlphaVectorPolicy
 from solver.simulation import BatchFilter, Controller, RowSampler, simulate

@@ -11,7 +11,7 @@ import solver.policy.alpha
 import solver.policy.files
 import solver.simulation
 from compiler.errors import PomdpcError
-from compiler.ir.testing_models import TIGER_VALUE, tiger
+from compiler.ir.examples import TIGER_VALUE, tiger
 from solver import (
     METHODS,
     AlphaVectorPolicy,

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from compiler.cli import main
-from compiler.ir.testing_models import tiger
+from compiler.ir.examples import tiger
 from solver.policy.alpha import AlphaVectorPolicy
 from solver.policy.files import save_policy
 from solver.simulation import simulate

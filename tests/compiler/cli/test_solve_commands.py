@@ -8,7 +8,7 @@ import pytest
 
 from compiler.cli import main
 from compiler.cli.solve_commands import METHOD_NAMES
-from compiler.ir.testing_models import TIGER_VALUE, tiger
+from compiler.ir.examples import TIGER_VALUE, tiger
 from solver import METHODS, AlphaVectorPolicy
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from compiler.io import save_model
-from compiler.ir.testing_models import tiger
+from compiler.ir.examples import tiger
 from tests.conftest import PROJECT
 
 #: Third-party packages no quick command may load: numba (the solver kernels), pybullet (the

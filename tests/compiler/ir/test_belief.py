@@ -12,9 +12,9 @@ from compiler.ir.belief import (
     percept_likelihood,
     update,
 )
+from compiler.ir.examples import random_model, tiger
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
-from compiler.ir.testing_models import random_model, tiger
 from tests.compiler.ir.test_model import valve
 
 

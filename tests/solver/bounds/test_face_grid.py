@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from compiler.errors import PomdpcWarning
 from compiler.io import load_model
-from compiler.ir.testing_models import TIGER_VALUE, doorbell, random_model, tiger
+from compiler.ir.examples import TIGER_VALUE, doorbell, random_model, tiger
 from solver.bounds.face_grid import FaceGrid, compositions, freudenthal, support_closure
 from solver.bounds.initial import fast_informed_bound
 from solver.exact import ExactSolverLimit, exact_value_iteration

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from compiler.ir.testing_models import TIGER_VALUE, random_model, tiger
+from compiler.ir.examples import TIGER_VALUE, random_model, tiger
 from solver.bounds.initial import blind_lower_bound, fast_informed_bound, mdp_upper_bound
 from solver.bounds.sawtooth import SawtoothBound
 from solver.kernels.solver_model import SolverModel

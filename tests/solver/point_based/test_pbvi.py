@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 
-from compiler.ir.testing_models import random_model
+from compiler.ir.examples import random_model
 from solver.point_based.pbvi import MIN_DISTANCE, PBVI
 from solver.point_based.perseus import Perseus, random_beliefs
 

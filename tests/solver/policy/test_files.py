@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from compiler.errors import ModelFileError
-from compiler.ir.testing_models import tiger
+from compiler.ir.examples import tiger
 from solver.policy.alpha import AlphaVectorPolicy, BoundsHistory
 from solver.policy.files import load_policy, save_policy
 

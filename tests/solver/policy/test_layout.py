@@ -12,9 +12,9 @@ import pytest
 
 from compiler import compile_file, load_model, save_model
 from compiler.cli import main
+from compiler.ir.examples import tiger
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
-from compiler.ir.testing_models import tiger
 from solver.policy.files import load_policy, save_policy
 from solver.policy.momdp import policy_layout
 from solver.solve import solve

@@ -12,9 +12,9 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from compiler.errors import ModelFileError
+from compiler.ir.examples import tiger
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
-from compiler.ir.testing_models import tiger
 from solver.policy.alpha import AlphaVectorPolicy
 from solver.policy.momdp import MomdpLayout
 from solver.policy.sarsop_xml import one_step_value, read_policy, write_policy

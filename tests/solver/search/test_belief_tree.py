@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from compiler.ir.testing_models import doorbell, tiger
+from compiler.ir.examples import doorbell, tiger
 from solver.kernels.solver_model import SolverModel
 from solver.search.belief_tree import BeliefTree, self_loops
 

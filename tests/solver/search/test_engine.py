@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from compiler.ir.testing_models import doorbell, random_model
+from compiler.ir.examples import doorbell, random_model
 from solver.search.engine import BoundSearch
 from solver.search.sarsop import SARSOP
 

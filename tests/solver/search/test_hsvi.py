@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from compiler.ir.testing_models import random_model, tiger
+from compiler.ir.examples import random_model, tiger
 from solver.search.hsvi import HSVI
 
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from compiler.ir.examples import random_model, tiger
 from compiler.ir.model import Model
-from compiler.ir.testing_models import random_model, tiger
 from solver import AlphaVectorPolicy, solve
 from solver.search.sarsop import SARSOP, ValueBins
 
