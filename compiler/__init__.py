@@ -4,9 +4,11 @@ The public IR is :class:`compiler.ir.model.Model` over :class:`compiler.ir.space
 :func:`compile_file` (:mod:`compiler.pipeline`) compiles a scenario, :func:`load_model` and
 :func:`save_model` (:mod:`compiler.io`) read and write every format.
 
-The IR names are imported here; the pipeline's and the readers' are re-exported lazily (PEP 562
-module ``__getattr__``, as scipy does), so that importing :mod:`compiler` or :mod:`compiler.ir`
-does not load the scenario, upper or lower tier, the formats or the ontology.
+Every name but the errors' is re-exported lazily (PEP 562 module ``__getattr__``, as scipy
+does): importing :mod:`compiler` loads neither numpy nor scipy, so the ``pomdpc`` console script
+(``compiler.cli:main``, whose import runs this file first) reaches ``main`` at once and can set
+up its Ctrl-C handling before anything heavy is imported; importing :mod:`compiler.ir` does not
+load the scenario, upper or lower tier, the formats or the ontology.
 
 Examples
 --------
@@ -20,14 +22,19 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from compiler.errors import Location, ModelFileError, PomdpcError, PomdpcWarning, ScenarioError
-from compiler.ir.belief import update as belief_update
-from compiler.ir.model import Model, expected_reward
-from compiler.ir.space import FactoredSpace, Variable
 
 if TYPE_CHECKING:  # what the lazy names are, for type checkers and editors
     from compiler.io import load_model, save_model
+    from compiler.ir.belief import update as belief_update
+    from compiler.ir.model import Model, expected_reward
+    from compiler.ir.space import FactoredSpace, Variable
     from compiler.pipeline import compile_file, compile_scenario, compile_text
 
+#: Names of the IR (:mod:`compiler.ir`, numpy and scipy), imported on first use.
+MODEL_NAMES = ("Model", "expected_reward")
+SPACE_NAMES = ("FactoredSpace", "Variable")
+#: ``belief_update`` is :func:`compiler.ir.belief.update` under a name that says what it updates.
+BELIEF_NAMES = {"belief_update": "update"}
 #: Names of the pipeline (:mod:`compiler.pipeline`), imported on first use.
 PIPELINE_NAMES = ("compile_file", "compile_scenario", "compile_text")
 #: Names of the readers and writers (:mod:`compiler.io`), imported on first use.
@@ -54,7 +61,19 @@ __all__ = [
 
 def __getattr__(name: str) -> object:
     """The lazily re-exported names: imports their module on first use (PEP 562)."""
-    if name in PIPELINE_NAMES:
+    if name in MODEL_NAMES:
+        from compiler.ir import model
+
+        value = getattr(model, name)
+    elif name in SPACE_NAMES:
+        from compiler.ir import space
+
+        value = getattr(space, name)
+    elif name in BELIEF_NAMES:
+        from compiler.ir import belief
+
+        value = getattr(belief, BELIEF_NAMES[name])
+    elif name in PIPELINE_NAMES:
         from compiler import pipeline
 
         value = getattr(pipeline, name)
