@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from compiler.errors import did_you_mean
+from compiler.ir.limits import ELEMENT_NAMES, check_space_size, space_size
 
 #: A pattern element: one value, ``"*"`` for every value, or a list of values.
 ValuePattern = str | int | Sequence[str | int]
@@ -135,6 +136,15 @@ class FactoredSpace:
     ----------
     variables : iterable of Variable
         The factors, in index order. Names must be unique.
+    kind : str
+        ``"state"``, ``"action"`` or ``"observation"``: what the space counts, for the
+        message when its size is over the limit (:func:`compiler.ir.limits.check_space_size`).
+
+    Raises
+    ------
+    compiler.ir.limits.LimitError
+        When the product of the sizes is over ``max_states``: checked with exact integers
+        before anything of that size is allocated (or overflows int64).
 
     Examples
     --------
@@ -143,13 +153,14 @@ class FactoredSpace:
     (4, [1, 1])
     """
 
-    def __init__(self, variables: Iterable[Variable]):
+    def __init__(self, variables: Iterable[Variable], kind: str = "state"):
         self.variables: tuple[Variable, ...] = tuple(variables)
         if not self.variables:
             raise ValueError("a space needs at least one variable")
         names = [v.name for v in self.variables]
         if len(set(names)) != len(names):
             raise ValueError(f"duplicate variable names in {names}")
+        check_space_size(space_size(v.size for v in self.variables), len(self.variables), kind)
         self._by_name = {v.name: i for i, v in enumerate(self.variables)}
         self.sizes = np.array([v.size for v in self.variables], dtype=np.int64)
         # strides[i] = product of the sizes after variable i (last fastest)
@@ -162,11 +173,15 @@ class FactoredSpace:
     @classmethod
     def flat(cls, names: Sequence[str], variable: str = "state") -> FactoredSpace:
         """A one-variable space whose element names are ``names`` (a flat model)."""
-        return cls([Variable(variable, tuple(names))])
+        return cls([Variable(variable, tuple(names))], _kind(variable))
 
     @classmethod
     def numbered(cls, count: int, prefix: str, variable: str = "state") -> FactoredSpace:
-        """A one-variable space of ``count`` elements named ``prefix0``, ``prefix1``, ..."""
+        """A one-variable space of ``count`` elements named ``prefix0``, ``prefix1``, ...
+
+        ``count`` is checked against the limit before the names are made.
+        """
+        check_space_size(count, 1, _kind(variable))
         return cls.flat([f"{prefix}{i}" for i in range(count)], variable)
 
     # -- structure -------------------------------------------------------------------
@@ -329,6 +344,11 @@ class FactoredSpace:
         return cls(
             Variable(d["name"], tuple(d["values"]), bool(d.get("observed", False))) for d in data
         )
+
+
+def _kind(variable: str) -> str:
+    """What a flat space counts, from its variable's name (``"action"``, ...; else states)."""
+    return variable if variable in ELEMENT_NAMES else "state"
 
 
 def _split_alternatives(token: str) -> ValuePattern:

@@ -27,6 +27,7 @@ import numpy as np
 
 from compiler.errors import Location, ScenarioError, did_you_mean
 from compiler.ir.check import TOLERANCES, off_one
+from compiler.ir.limits import LimitError
 from compiler.ir.space import SEPARATOR, WILDCARD, FactoredSpace, PatternError, Variable
 from compiler.yaml_lines import YamlNode
 
@@ -138,7 +139,11 @@ def parse_variables(node: YamlNode, what: str) -> FactoredSpace:
             )
         seen[name] = location
         variables.append(_variable(name, spec, what, keys))
-    return FactoredSpace(variables)
+    kind = "observation" if what.startswith("observation") else "state"
+    try:
+        return FactoredSpace(variables, kind)
+    except LimitError as exc:  # too many elements: refused before anything is allocated
+        raise exc.located(node.location) from None
 
 
 def variable_locations(node: YamlNode) -> dict[str, Location]:
