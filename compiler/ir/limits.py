@@ -33,6 +33,11 @@ DEFAULT_MAX_STATES = 1_000_000
 #: 20 million non-zeros take about 0.5 GB while built (16 bytes each, plus the CSR copy).
 DEFAULT_MAX_NONZEROS = 20_000_000
 
+#: The largest space pomdpc can index at all, whatever the limit says: a T or O entry is the
+#: 64-bit key ``row * n_cols + col`` (:class:`compiler.lower.table.SparseTable`), so ``n * n``
+#: must stay below 2^63.
+INDEX_CEILING = math.isqrt(2**63 - 1)
+
 #: Environment variables that override the defaults (read once, at import).
 ENVIRONMENT = {"max_states": "POMDPC_MAX_STATES", "max_nonzeros": "POMDPC_MAX_NONZEROS"}
 #: The CLI options that override them for one command.
@@ -186,14 +191,16 @@ def check_space_size(size: int, variables: int, what: str = "state") -> None:
     --------
     >>> check_space_size(249_856, 1)
     """
-    limit = current().max_states
+    limit = min(current().max_states, INDEX_CEILING)
     if size > limit:
         plural = "variable" if variables == 1 else "variables"
         elements = ELEMENT_NAMES.get(what, "elements")
         raise LimitError(
             f"the {what} space has {size:,} {elements} ({variables} {plural}); "
             f"the limit is {limit:,}",
-            _raise_hint("max_states"),
+            _raise_hint("max_states")
+            if limit < INDEX_CEILING
+            else "the largest space 64-bit indices can address",
         )
 
 

@@ -20,13 +20,10 @@ from typing import Any, NoReturn
 import numpy as np
 
 from compiler.errors import ScenarioError, did_you_mean
+from compiler.ir import limits
 from compiler.ir.space import WILDCARD, FactoredSpace, PatternError
 from compiler.lower.op import Op
 from compiler.lower.table import SparseTable
-
-#: Refuse ops that would enumerate more target entries than this (a typo like ``cols: "*"``
-#: on a 10^5-state ``set`` would otherwise try to write 10^10 entries).
-MAX_ENUMERATED_ENTRIES = 20_000_000
 
 
 @dataclass
@@ -190,11 +187,16 @@ class OpCall:
             )
 
     def guard_size(self, count: int, hint: str | None = None) -> None:
-        """Refuse to enumerate an absurd number of target entries."""
-        if count > MAX_ENUMERATED_ENTRIES:
+        """Refuse to enumerate more target entries than ``max_nonzeros`` (before any is made).
+
+        A typo like ``cols: "*"`` on a 10^5-state ``set`` would otherwise try to write 10^10.
+        """
+        limit = limits.current().max_nonzeros
+        if count > limit:
             self.fail(
-                f"this op would write {count} entries (more than {MAX_ENUMERATED_ENTRIES})",
-                hint or "restrict 'rows'/'cols' with a pattern or use an 'effect'",
+                f"this op would write {count:,} entries; the limit is {limit:,}",
+                (hint or "restrict 'rows'/'cols' with a pattern or use an 'effect'")
+                + "; or raise the limit with --max-nonzeros N or POMDPC_MAX_NONZEROS",
             )
 
 

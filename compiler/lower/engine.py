@@ -6,6 +6,9 @@ and rows and calls its function (:data:`compiler.lower.functions.FUNCTIONS`) onc
 action. With ``row_filter``
 only those rows are computed (every function is row-local), which is how
 :func:`compiler.lower.build.trace_entry` replays one row cheaply; ``watch`` sees every write.
+The engine counts the non-zeros it stores and refuses, at the op that passes it, more than
+``max_nonzeros`` (:mod:`compiler.ir.limits`); before any op it refuses spaces whose frame
+axiom alone (``|S|`` entries per action) or dense ``R`` (``|S| x |A|``) would pass it.
 
 Examples
 --------
@@ -28,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from compiler.ir.limits import LimitError, check_nonzeros
 from compiler.ir.space import FactoredSpace, PatternError
 from compiler.lower.call import OpCall, op_error
 from compiler.lower.functions import FUNCTIONS
@@ -74,6 +78,14 @@ class Engine:
         self.row_filter = row_filter
         self.watch = watch
         self.tables: dict[tuple[str, int], SparseTable] = {}
+        #: Non-zeros stored in all tables (kept up to date by :meth:`table` and :meth:`_apply`).
+        self.stored = 0
+        # T starts as the identity (one entry per state and action) and R is dense: refuse a
+        # model whose start alone is over the limit before any table is made.
+        check_nonzeros(
+            states.size * actions.size,
+            f"{states.size:,} states x {actions.size:,} actions: the transitions alone would store",
+        )
 
     def table(self, name: str, action: int) -> SparseTable:
         key = (name, action)
@@ -83,6 +95,7 @@ class Engine:
                 self.tables[key] = SparseTable.identity(n)
             else:
                 self.tables[key] = SparseTable(n, self.observations.size if name == "O" else 1)
+            self.stored += self.tables[key].nnz
         return self.tables[key]
 
     def apply(self, op: Op, index: int) -> dict[str, Any]:
@@ -98,6 +111,8 @@ class Engine:
             return self._apply(op, index)
         except OpError as exc:  # from check_op, or from an effect the function reads
             raise op_error(op, index, exc.message, exc.hint) from None
+        except LimitError as exc:  # the op made the model larger than max_nonzeros
+            raise op_error(op, index, exc.message, exc.hint) from None
 
     def _apply(self, op: Op, index: int) -> dict[str, Any]:
         action_ids = self._select(self.actions, op.actions, op, index, "actions")
@@ -110,13 +125,15 @@ class Engine:
         written = 0
         shared: dict[str, Any] = {}
         for a in action_ids.tolist():
+            store = self.table(op.table, a)
+            before = store.nnz
             call = OpCall(
                 op=op,
                 index=index,
                 table=op.table,
                 action=a,
                 rows=rows,
-                store=self.table(op.table, a),
+                store=store,
                 states=self.states,
                 observations=self.observations,
                 action_space=self.actions,
@@ -127,6 +144,10 @@ class Engine:
             )
             keys = FUNCTIONS[op.function].apply(call)
             written += int(np.asarray(keys).size)
+            # checked after every action, so growth (an effect doubles a row's entries, a
+            # frame over every action) stops within one table's worth past the limit
+            self.stored += store.nnz - before
+            check_nonzeros(self.stored, "the model would store")
             if self.watch is not None:
                 self.watch(index, op.table, a, np.asarray(keys), call.store)
         record = op.to_json()
