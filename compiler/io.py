@@ -22,6 +22,7 @@ from compiler.formats import drn, pddl, prism
 from compiler.formats.cassandra import file as cassandra
 from compiler.formats.pomdpx import file as pomdpx
 from compiler.formats.rddl import writer as rddl
+from compiler.ir.check import load_npz
 from compiler.ir.model import Model
 
 Reader = Callable[[Path], Model]
@@ -30,7 +31,7 @@ Writer = Callable[[Model, Path], object]
 
 #: extension -> the function reading a Model from such a file
 READERS: dict[str, Reader] = {
-    ".npz": Model.load,
+    ".npz": load_npz,  # Model.load, then the checker (exact for our own files)
     ".pomdp": cassandra.read,
     ".pomdpx": pomdpx.read,
     ".yaml": pipeline.compile_file,

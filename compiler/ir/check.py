@@ -61,12 +61,13 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Literal
 
 import numpy as np
 import scipy.sparse as sp
 
-from compiler.errors import Location, ValidationError
+from compiler.errors import Location, ModelFileError, ValidationError
 from compiler.ir.model import Model
 
 
@@ -245,6 +246,7 @@ def check_model(
     *,
     reachability: bool = True,
     max_reports: int = MAX_REPORTS,
+    empty_rows: Severity = "error",
 ) -> list[Diagnostic]:
     """Check ``model`` and return every finding, errors first.
 
@@ -257,6 +259,10 @@ def check_model(
         Also look for unreachable states and never-emitted observations (warnings).
     max_reports : int
         Per check, report at most this many offending rows by name, then count the rest.
+    empty_rows : {"error", "warning"}
+        How a row summing to exactly 0 counts: an error (a row must be a distribution), or,
+        for hand-typed files (mini-hall2's state without outgoing transitions), a warning
+        with code ``empty-row``, as their readers accept it.
 
     Returns
     -------
@@ -276,7 +282,7 @@ def check_model(
     found: list[Diagnostic] = []
     for a in range(model.num_actions):
         for kind, matrix in (("T", model.T[a]), ("O", model.O[a])):
-            found += check_rows(model, kind, a, matrix, atol, max_reports)
+            found += check_rows(model, kind, a, matrix, atol, max_reports, empty_rows)
     found += _check_rewards(model, max_reports)
     found += check_belief(model, atol)
     if not 0.0 < model.discount <= 1.0:
@@ -306,6 +312,7 @@ def check_rows(
     matrix: sp.csr_matrix,
     atol: float = DEFAULT_ATOL,
     max_reports: int = MAX_REPORTS,
+    empty_rows: Severity = "error",
 ) -> list[Diagnostic]:
     """The rows of ``matrix`` (``T[action]`` or ``O[action]``) that are not distributions.
 
@@ -323,11 +330,13 @@ def check_rows(
         A field of :data:`TOLERANCES`.
     max_reports : int
         Report at most this many entries and this many rows by name, then count the rest.
+    empty_rows : {"error", "warning"}
+        See :func:`check_model`.
 
     Returns
     -------
     list of Diagnostic
-        Errors.
+        Errors (and ``empty-row`` warnings).
 
     Examples
     --------
@@ -357,7 +366,22 @@ def check_rows(
         )
     out += _truncated(rows.size, max_reports, f"bad {table} entries of '{name}'")
     sums = row_sums(matrix)
-    off = np.flatnonzero(off_one(sums, atol))
+    off_mask = off_one(sums, atol)
+    if empty_rows == "warning":
+        empty = np.flatnonzero(sums == 0.0)
+        off_mask &= sums != 0.0
+        if empty.size:
+            names = _names(model.states.name, empty, max_reports)
+            out.append(
+                Diagnostic(
+                    "warning",
+                    "empty-row",
+                    f"{table} of action '{name}' has empty rows ({ROW_ROLE[table]} {names})",
+                    table,
+                    name,
+                )
+            )
+    off = np.flatnonzero(off_mask)
     for r in off[:max_reports]:
         state = model.states.name(int(r))
         out.append(
@@ -629,6 +653,102 @@ def raise_on_errors(diagnostics: Sequence[Diagnostic]) -> list[Diagnostic]:
         hint = ("written by " + ", ".join(first.ops)) if first.ops else None
         raise ValidationError(first.message + more, first.location, hint)
     return list(diagnostics)
+
+
+def refuse_invalid(
+    model: Model, atol: float, where: Location, *, empty_rows: Severity = "error"
+) -> list[Diagnostic]:
+    """What a reader does last: raise on the first error of :func:`check_model`.
+
+    The one check every model reader applies (``.pomdp``, ``.pomdpx``, ``.npz``), so that no
+    reader returns a model whose rows or initial belief are not distributions. Reachability
+    is not looked at (it is ``pomdpc validate``'s business, and never an error).
+
+    Parameters
+    ----------
+    model : Model
+        As read.
+    atol : float
+        ``TOLERANCES.typed`` for hand-typed files, ``TOLERANCES.exact`` for pomdpc's own.
+    where : Location
+        Where the error points: the file, or the element of the file the tables come from.
+    empty_rows : {"error", "warning"}
+        See :func:`check_model` (typed files accept empty rows, with the reader's warning).
+
+    Returns
+    -------
+    list of Diagnostic
+        The warnings found.
+
+    Raises
+    ------
+    ModelFileError
+        At ``where``, with the first error's message (and how many more there are).
+
+    Examples
+    --------
+    >>> from compiler.ir.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> m = Model(S, A, S, [np.eye(2)], [np.eye(2)], np.zeros((2, 1)), [0.7, 0.7], 0.9)
+    >>> refuse_invalid(m, TOLERANCES.typed, Location("m.pomdpx", 3, 1))
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ModelFileError: m.pomdpx:3:1: error: the initial belief sums to 1.4, not 1
+    """
+    found = check_model(model, atol, reachability=False, empty_rows=empty_rows)
+    bad = errors(found)
+    if bad:
+        more = f" (and {len(bad) - 1} more errors)" if len(bad) > 1 else ""
+        raise ModelFileError(bad[0].message + more, where)
+    return found
+
+
+#: The ``metadata["format"]`` of models read from hand-typed files (checked as typed).
+TYPED_FORMATS = ("pomdp", "pomdpx")
+
+
+def load_npz(path: str | Path) -> Model:
+    """Read a ``.npz`` model (:meth:`Model.load`) and refuse it unless it passes the checker.
+
+    pomdpc's own files are checked exactly (``TOLERANCES.exact``); a model that was read from
+    a hand-typed ``.pomdp`` / ``.pomdpx`` and saved (``metadata["format"]`` says so) keeps the
+    tolerance and the empty rows its first reader accepted, so a conversion loads back.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ModelFileError
+        ``FILE: error: ...``: not a pomdpc model file, a damaged one, or one whose rows or
+        initial belief are not distributions.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from compiler.ir.space import FactoredSpace
+    >>> S = FactoredSpace.flat(["a", "b"]); A = FactoredSpace.flat(["go"], "action")
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "m.npz"
+    >>> T = [[[0.5, 0.6], [0, 1]]]
+    >>> Model(S, A, S, T, [np.eye(2)], np.zeros((2, 1)), [1, 0], 0.9).save(path)
+    >>> load_npz(path)
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ModelFileError: ...m.npz: error: the T row of action 'go' from state 'a' \
+sums to 1.1, not 1
+    """
+    model = Model.load(path)
+    typed = (
+        model.metadata.get("format") in TYPED_FORMATS if isinstance(model.metadata, dict) else False
+    )
+    atol = TOLERANCES.typed if typed else TOLERANCES.exact
+    refuse_invalid(model, atol, Location(str(path)), empty_rows="warning" if typed else "error")
+    return model
 
 
 def validate_model(model: Model, atol: float = DEFAULT_ATOL, **options) -> list[Diagnostic]:  # noqa: ANN003

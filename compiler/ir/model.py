@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
+import zlib
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -48,6 +50,126 @@ from compiler.ir.space import FactoredSpace
 
 FORMAT_VERSION = 1
 Sense = Literal["reward", "cost"]
+#: The first bytes of a zip archive (every ``.npz`` is one); ``PK\x05\x06`` starts an empty one.
+ZIP_MAGIC = (b"PK\x03\x04", b"PK\x05\x06")
+#: What a damaged ``.npz`` raises while numpy and zipfile read it (all mean "not our file").
+NPZ_READ_ERRORS = (
+    OSError,
+    EOFError,
+    ValueError,
+    KeyError,
+    TypeError,
+    NotImplementedError,
+    zipfile.BadZipFile,
+    zlib.error,
+)
+#: The ``format`` field of the JSON header of each kind of pomdpc ``.npz`` file.
+NPZ_KINDS = {"pomdpc-model": "pomdpc model", "pomdpc-policy": "pomdpc policy"}
+
+
+def describe_content(data: bytes) -> str:
+    r"""What a file's bytes look like, for the errors that say what a file is not.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's content (its first few KiB are enough).
+
+    Returns
+    -------
+    str
+        ``"an empty file"``, ``"a blank file"``, ``"a zip archive"``, ``"UTF-16 text"``,
+        ``"UTF-32 text"``, ``"binary data"`` or ``"text"``.
+
+    Examples
+    --------
+    >>> [describe_content(b) for b in (b"", b"PK\x03\x04..", b"\xff\xfea\x00", b"\x7fELF\x00")]
+    ['an empty file', 'a zip archive', 'UTF-16 text', 'binary data']
+    >>> describe_content("discount: 0.9".encode())
+    'text'
+    """
+    if not data:
+        return "an empty file"
+    if not data.strip():
+        return "a blank file"
+    if data.startswith(ZIP_MAGIC):
+        return "a zip archive"
+    if data.startswith((b"\xff\xfe\x00\x00", b"\x00\x00\xfe\xff")):
+        return "UTF-32 text"
+    if data.startswith((b"\xff\xfe", b"\xfe\xff")):
+        return "UTF-16 text"
+    head = data[:4096]
+    if b"\x00" in head:
+        return "binary data"
+    try:
+        head.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        if exc.start < len(head) - 3:  # not merely a character cut at the end of the sample
+            return "binary data"
+    return "text"
+
+
+def read_npz(path: str | os.PathLike[str], kind: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The JSON header and every array of a pomdpc ``.npz`` file of ``kind``.
+
+    Reads everything at once, so a damaged archive fails here with one located error rather
+    than later with ``zipfile.BadZipFile`` or ``zlib.error`` while an array is used.
+
+    Parameters
+    ----------
+    path : path-like
+    kind : {"pomdpc-model", "pomdpc-policy"}
+        The ``format`` the header must declare (:data:`NPZ_KINDS`).
+
+    Returns
+    -------
+    (dict, dict)
+        The header and ``{name: array}``.
+
+    Raises
+    ------
+    ModelFileError
+        ``FILE: error: not a pomdpc model file (...)`` saying what the file is instead: missing,
+        empty, text, a damaged zip archive, a ``.npz`` without pomdpc's header, the other kind.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "m.npz"
+    >>> _ = path.write_text("states: 2")
+    >>> read_npz(path, "pomdpc-model")
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ModelFileError: ...m.npz: error: not a pomdpc model file (it is text, \
+not a .npz zip archive)
+    """
+    file, what = Path(path), NPZ_KINDS[kind]
+    where = Location(str(file))
+    try:
+        with open(file, "rb") as handle:
+            head = handle.read(4096)
+    except FileNotFoundError:
+        raise ModelFileError("no such file", where) from None
+    except OSError as exc:
+        raise ModelFileError(f"cannot read the file: {exc.strerror}", where) from None
+    if not head.startswith(ZIP_MAGIC):
+        content = describe_content(head)
+        raise ModelFileError(f"not a {what} file (it is {content}, not a .npz zip archive)", where)
+    try:
+        with np.load(file, allow_pickle=False) as archive:
+            arrays = {name: archive[name] for name in archive.files}
+        header = json.loads(bytes(np.asarray(arrays["header"], dtype=np.uint8)).decode("utf-8"))
+    except KeyError:
+        raise ModelFileError(
+            f"not a {what} file (a zip archive without its header)", where
+        ) from None
+    except NPZ_READ_ERRORS as exc:
+        raise ModelFileError(f"not a {what} file (a damaged .npz: {exc})", where) from None
+    found = header.get("format") if isinstance(header, dict) else None
+    if found != kind:
+        other = f"it is a {NPZ_KINDS[found]} file" if found in NPZ_KINDS else "no pomdpc header"
+        raise ModelFileError(f"not a {what} file ({other})", where)
+    return header, arrays
 
 
 def _as_csr(matrix: Any, shape: tuple[int, int], what: str) -> sp.csr_matrix:
@@ -220,24 +342,55 @@ class Model:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Model:
-        """Read a model written by :meth:`save`."""
+        """Read a model written by :meth:`save`.
+
+        Only the file's structure is checked here (:func:`read_npz`, array shapes and CSR
+        indices); whether its rows are distributions is :func:`compiler.ir.check.load_npz`'s
+        check, which every reader of ``.npz`` models goes through.
+
+        Parameters
+        ----------
+        path : path-like
+
+        Returns
+        -------
+        Model
+
+        Raises
+        ------
+        ModelFileError
+            ``FILE: error: ...``: not a pomdpc model file, or a damaged one.
+
+        Examples
+        --------
+        >>> import tempfile, pathlib
+        >>> from compiler.ir.examples import tiger
+        >>> path = pathlib.Path(tempfile.mkdtemp()) / "tiger.npz"
+        >>> tiger().save(path)
+        >>> bool(Model.load(path).allclose(tiger()))
+        True
+        """
+        header, data = read_npz(path, "pomdpc-model")
         try:
-            data = np.load(Path(path), allow_pickle=False)
-            header = json.loads(bytes(data["header"]).decode("utf-8"))
-        except (OSError, ValueError, KeyError) as exc:
-            raise ModelFileError(f"not a pomdpc model file: {exc}", Location(str(path))) from None
-        if header.get("format") != "pomdpc-model":
-            raise ModelFileError("not a pomdpc model file (no header)", Location(str(path)))
+            return cls._from_arrays(header, data, Path(path).stem)
+        except (KeyError, ValueError, TypeError, IndexError) as exc:
+            problem = f"no array or field {exc}" if isinstance(exc, KeyError) else str(exc)
+            raise ModelFileError(
+                f"a damaged pomdpc model file ({problem})", Location(str(path))
+            ) from None
+
+    @classmethod
+    def _from_arrays(cls, header: dict[str, Any], data: dict[str, Any], stem: str) -> Model:
         states = FactoredSpace.from_json(header["states"])
         actions = FactoredSpace.from_json(header["actions"])
         observations = FactoredSpace.from_json(header["observations"])
         n_s, n_o = states.size, observations.size
 
         def csr(kind: str, a: int, cols: int) -> sp.csr_matrix:
-            return sp.csr_matrix(
-                (data[f"{kind}{a}_data"], data[f"{kind}{a}_indices"], data[f"{kind}{a}_indptr"]),
-                shape=(n_s, cols),
-            )
+            parts = [np.asarray(data[f"{kind}{a}_{p}"]) for p in ("data", "indices", "indptr")]
+            matrix = sp.csr_matrix(tuple(parts), shape=(n_s, cols))
+            matrix.check_format(full_check=True)  # out-of-range indices would crash later
+            return matrix
 
         label_names = header.get("labels", [])
         label_array = data["labels"] if label_names else np.zeros((0, n_s), dtype=bool)
@@ -247,12 +400,12 @@ class Model:
             observations=observations,
             T=[csr("T", a, n_s) for a in range(actions.size)],
             O=[csr("O", a, n_o) for a in range(actions.size)],
-            R=data["R"],
-            b0=data["b0"],
-            discount=header["discount"],
+            R=np.asarray(data["R"], dtype=np.float64),
+            b0=np.asarray(data["b0"], dtype=np.float64),
+            discount=float(header["discount"]),
             sense=header.get("sense", "reward"),
             labels={k: label_array[i] for i, k in enumerate(label_names)},
-            name=header.get("name", Path(path).stem),
+            name=header.get("name", stem),
             provenance=header.get("provenance", []),
             metadata=header.get("metadata", {}),
         )

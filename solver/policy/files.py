@@ -20,7 +20,7 @@ import os
 from pathlib import Path
 
 from compiler.errors import Location, ModelFileError, did_you_mean
-from compiler.ir.model import Model
+from compiler.ir.model import Model, read_npz
 from solver.policy.alpha import AlphaVectorPolicy
 from solver.policy.momdp import Layout
 from solver.policy.sarsop_xml import read_policy, write_policy
@@ -88,9 +88,24 @@ def load_policy(path: str | os.PathLike[str], model: Model | None = None) -> Alp
         raise ModelFileError("no such file", Location(str(file)))
     if suffix == ".policy":
         return read_policy(file, model)
-    policy = AlphaVectorPolicy.load(file)
+    policy = _load_npz_policy(file)
     if model is not None:
         _check_fits(policy, model, file)
+    return policy
+
+
+def _load_npz_policy(file: Path) -> AlphaVectorPolicy:
+    """:meth:`AlphaVectorPolicy.load`, after :func:`~compiler.ir.model.read_npz` has made
+    sure the file is a pomdpc policy archive, so that a text file, a damaged zip or a model
+    given as the policy is one located error instead of ``zipfile.BadZipFile``."""
+    read_npz(file, "pomdpc-policy")
+    try:
+        policy = AlphaVectorPolicy.load(file)
+    except (KeyError, ValueError, TypeError, IndexError) as exc:
+        problem = f"no array or field {exc}" if isinstance(exc, KeyError) else str(exc)
+        raise ModelFileError(
+            f"a damaged pomdpc policy file ({problem})", Location(str(file))
+        ) from None
     return policy
 
 

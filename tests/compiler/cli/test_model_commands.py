@@ -119,9 +119,10 @@ def test_validate_exit_codes(tmp_path, capsys):
         name="broken",
     )
     broken.save(tmp_path / "broken.npz")
-    code, out, _ = run(capsys, "validate", tmp_path / "broken.npz")
-    assert code == 1
-    assert "error: the T row of action 'go' from state 'a' sums to 0.7" in out
+    # issue 11: the .npz reader applies the checker, so a broken model is refused (exit 2)
+    code, _, err = run(capsys, "validate", tmp_path / "broken.npz")
+    assert code == 2
+    assert "error: the T row of action 'go' from state 'a' sums to 0.7" in err
     code, _, err = run(capsys, "validate", tmp_path / "absent.npz")
     assert code == 2 and "no such file" in err
 
