@@ -5,34 +5,39 @@ module only assembles them and turns every :class:`~compiler.errors.PomdpcError`
 ``FILE:LINE:COL: error: MESSAGE`` line on stderr with exit code 2 (no traceback).
 Located warnings (:class:`~compiler.errors.PomdpcWarning`) print as ``...: warning: ...``.
 
-Registering is cheap: the command modules are plain imports that need only the standard
-library and :mod:`compiler.errors`. What a command needs to run (the solvers and their numba
-kernels, the scenario compiler and the ontology, the format readers and writers) is imported
-inside that command's handler, so ``pomdpc --help`` or ``pomdpc info model.pomdp`` loads none
-of the rest. The CLI is the one place of the project where imports inside functions are the
-rule, for exactly this reason (``tests/test_architecture.py`` exempts it).
+Starting is cheap and interruptible at any moment. The console script's ``compiler.cli:main``
+imports this package and :mod:`compiler` (whose IR names are lazy), which need only the
+standard library; :func:`main` installs its SIGINT/SIGTERM handling
+(:mod:`compiler.cli.interrupts`) before it imports anything else, so Ctrl-C during the imports
+of numpy or the solvers prints ``pomdpc: interrupted`` and exits 130, never a traceback.
+Registering the commands needs only the standard library and :mod:`compiler.errors`. What a
+command needs to run (the solvers and their numba kernels, the scenario compiler and the
+ontology, the format readers and writers) is imported inside that command's handler, so
+``pomdpc --help`` or ``pomdpc info model.pomdp`` loads none of the rest. The CLI is the one
+place of the project where imports inside functions are the rule, for exactly these reasons
+(``tests/test_architecture.py`` exempts it).
 """
 
 from __future__ import annotations
 
-import argparse
-import os
 import sys
-import warnings
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-from compiler.cli import model_commands, ontology_commands, simulate_commands, solve_commands
-from compiler.errors import PomdpcError, PomdpcWarning
+from compiler.cli import interrupts
 
-#: Modules contributing subcommands, in help order.
-COMMAND_GROUPS = (model_commands, solve_commands, simulate_commands, ontology_commands)
+if TYPE_CHECKING:
+    import argparse
 
 EXIT_USER_ERROR = 2
-EXIT_INTERRUPTED = 130
+EXIT_INTERRUPTED = interrupts.EXIT_INTERRUPTED
+EXIT_TERMINATED = interrupts.EXIT_TERMINATED
 EXIT_BROKEN_PIPE = 141
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):  # noqa: ANN001
+    from compiler.errors import PomdpcWarning
+
     stream = file or sys.stderr
     if isinstance(message, PomdpcWarning):
         print(message.format(), file=stream)
@@ -53,13 +58,18 @@ def build_parser() -> argparse.ArgumentParser:
     >>> build_parser().parse_args(["info", "tiger.pomdp"]).handler.__name__
     'run_info'
     """
+    import argparse
+
+    from compiler.cli import model_commands, ontology_commands, simulate_commands, solve_commands
+
     parser = argparse.ArgumentParser(
         prog="pomdpc",
         description="Compile POMDPs of robot missions from building blocks, solve them, run them.",
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
-    for group in COMMAND_GROUPS:
+    # in help order
+    for group in (model_commands, solve_commands, simulate_commands, ontology_commands):
         group.register(subparsers)
     return parser
 
@@ -76,7 +86,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     -------
     int
         0 on success, the command's own code (``validate``: 1 for a model with errors),
-        2 for a user error (printed as ``FILE:LINE:COL: error: ...``), 130 on Ctrl-C, 141
+        2 for a user error (printed as ``FILE:LINE:COL: error: ...``), 130 on Ctrl-C, 143 on
+        SIGTERM, 141
         when the reader of the output went away.
 
     Examples
@@ -84,6 +95,31 @@ def main(argv: Sequence[str] | None = None) -> int:
     >>> main(["info", "no/such/model.pomdp"])
     2
     """
+    # First of all, before anything heavy is imported: Ctrl-C at any moment is one line.
+    previous = interrupts.install()
+    try:
+        return _run(argv)
+    except KeyboardInterrupt:
+        interrupts.ignore()  # a second Ctrl-C must not interrupt the goodbye
+        print("pomdpc: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except interrupts.Terminated:
+        interrupts.ignore()
+        print("pomdpc: terminated", file=sys.stderr)
+        return EXIT_TERMINATED
+    finally:
+        # A caller of main() in its own process (the console script, ``python -m compiler``)
+        # keeps the handlers until the interpreter exits; an in-process caller gets its own back.
+        if argv is not None:
+            interrupts.restore(previous)
+
+
+def _run(argv: Sequence[str] | None) -> int:
+    import os
+    import warnings
+
+    from compiler.errors import PomdpcError
+
     parser = build_parser()
     args = parser.parse_args(argv)
     previous = warnings.showwarning
@@ -95,9 +131,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except PomdpcError as err:
         print(err.format(), file=sys.stderr)
         return EXIT_USER_ERROR
-    except KeyboardInterrupt:
-        print("pomdpc: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # The reader went away (`pomdpc explain ... | head`): stop quietly, as cat does.
         devnull = os.open(os.devnull, os.O_WRONLY)

@@ -17,6 +17,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from compiler.cli import outputs
 from compiler.errors import Location, ModelFileError, PomdpcWarning, ScenarioError
 
 if TYPE_CHECKING:
@@ -146,10 +147,7 @@ def run_compile(args: argparse.Namespace) -> int:
     if not writers:
         raise ModelFileError("no output format given", None, f"e.g. --format {DEFAULT_FORMATS}")
     outdir = Path(args.output_dir)
-    if outdir.exists() and not outdir.is_dir():
-        raise ModelFileError(
-            "the output folder is a file", Location(str(outdir)), "choose another -o OUTDIR"
-        )
+    outputs.check_output_folder(outdir, "the models")  # before spending the compile time
     start = time.perf_counter()
     model = _compile_scenario(args.scenario)
     seconds = time.perf_counter() - start
@@ -229,8 +227,10 @@ def run_validate(args: argparse.Namespace) -> int:
 
 def run_convert(args: argparse.Namespace) -> int:
     """Handler of ``pomdpc convert``."""
-    from compiler.io import load_model, save_model
+    from compiler.io import format_of, load_model, save_model
 
+    outputs.check_output_file(args.target, "the model")  # before reading a large IN
+    format_of(args.target)
     model = load_model(args.source)
     with _writing(Path(args.target)):
         save_model(model, args.target)

@@ -27,6 +27,7 @@ import argparse
 import json
 from typing import TYPE_CHECKING, Any
 
+from compiler.cli import outputs
 from compiler.errors import Location, OntologyError, did_you_mean
 
 if TYPE_CHECKING:
@@ -180,6 +181,9 @@ def run_show(args: argparse.Namespace) -> int:
 
 def run_build(args: argparse.Namespace) -> int:
     """Regenerate or verify the OWL file (``python -m ontology.build``)."""
+    from ontology import OWL_FILE
     from ontology.build import main as build_main
 
+    if not args.check:
+        outputs.check_output_file(OWL_FILE, "the ontology")
     return build_main(["--check"] if args.check else [])

@@ -17,21 +17,12 @@ import json
 import math
 from pathlib import Path
 
+from compiler.cli import options
 from compiler.errors import PomdpcError
 
 
 class SimulationError(PomdpcError, ValueError):
     """Simulation options that cannot work for the model at hand."""
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
-    return value
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -46,16 +37,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("model", metavar="MODEL", help="model file")
     parser.add_argument("policy", metavar="POLICY", help="policy file (.npz or .policy)")
     parser.add_argument(
-        "--episodes", type=_positive_int, default=1000, metavar="N", help="episodes (1000)"
+        "--episodes", type=options.at_least_one, default=1000, metavar="N", help="episodes (1000)"
     )
     parser.add_argument(
         "--horizon",
-        type=_positive_int,
+        type=options.at_least_one,
         default=None,
         metavar="H",
         help="steps per episode (default: until the discounted tail is below 1e-3)",
     )
-    parser.add_argument("--seed", type=int, default=0, metavar="K", help="random seed (0)")
+    parser.add_argument("--seed", type=options.seed, default=0, metavar="K", help="random seed (0)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(handler=run_simulate)
 

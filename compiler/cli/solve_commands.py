@@ -18,12 +18,17 @@ import math
 import sys
 from pathlib import Path
 
-from compiler.errors import Location, ModelFileError, PomdpcError
+from compiler.cli import options, outputs
+from compiler.errors import Location, ModelFileError
 
 #: The keys of :data:`solver.solve.METHODS`, in help order. Spelled out so that registering the
 #: command does not import the solvers; ``tests/compiler/cli/test_solve_commands.py`` checks
 #: that the two agree.
 METHOD_NAMES = ("sarsop", "hsvi", "pbvi", "perseus")
+#: What ``-o`` may end with: our ``.npz`` or SARSOP's XML ``.policy``.
+POLICY_SUFFIXES = (".npz", ".policy")
+#: What ``--plot`` may end with (:func:`solver.plot.plot_history` writes PNG).
+PLOT_SUFFIXES = (".png",)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -37,10 +42,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("model", metavar="MODEL", help="model file")
     parser.add_argument("--method", default="sarsop", choices=sorted(METHOD_NAMES))
     parser.add_argument(
-        "--timeout", type=float, default=60.0, metavar="S", help="seconds of solving (60)"
+        "--timeout", type=options.seconds, default=60.0, metavar="S", help="seconds of solving (60)"
     )
     parser.add_argument(
-        "--gap", type=float, default=1e-3, metavar="G", help="target upper-lower gap (1e-3)"
+        "--gap", type=options.gap, default=1e-3, metavar="G", help="target upper-lower gap (1e-3)"
     )
     parser.add_argument(
         "-o", "--output", metavar="POLICY", help="write the policy (.npz ours, .policy SARSOP XML)"
@@ -57,7 +62,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     parser.add_argument("--plot", metavar="FILE.png", help="write a convergence plot")
-    parser.add_argument("--seed", type=int, default=0, metavar="K", help="random seed (0)")
+    parser.add_argument("--seed", type=options.seed, default=0, metavar="K", help="random seed (0)")
     parser.set_defaults(handler=run_solve)
 
 
@@ -66,7 +71,7 @@ def _finite(value: float) -> float | None:
 
 
 def _check_policy_path(path: Path) -> None:
-    if path.suffix.lower() not in (".npz", ".policy"):
+    if path.suffix.lower() not in POLICY_SUFFIXES:
         raise ModelFileError(
             f"cannot tell the policy format of '{path.name}'",
             Location(str(path)),
@@ -80,10 +85,11 @@ def run_solve(args: argparse.Namespace) -> int:
     from solver.progress import TerminalProgress
     from solver.solve import solve
 
-    if args.output:
-        _check_policy_path(Path(args.output))  # before spending the solving time
-    if args.timeout <= 0 or args.gap < 0:
-        raise PomdpcError("--timeout must be positive and --gap non-negative")
+    if args.output:  # before spending the solving time
+        _check_policy_path(Path(args.output))
+        outputs.check_output_file(args.output, "the policy", POLICY_SUFFIXES)
+    if args.plot:
+        outputs.check_output_file(args.plot, "the plot", PLOT_SUFFIXES)
     model = load_model(args.model)
     display = None if args.quiet or args.json else TerminalProgress(sys.stderr)
     policy = solve(

@@ -120,7 +120,7 @@ def test_user_mistakes_exit_2_with_a_located_message(files, tmp_path, capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["simulate", str(model), str(policy), "--episodes", "0"])
     assert exit_info.value.code == 2
-    assert "must be at least 1" in capsys.readouterr().err
+    assert "must be a whole number >= 1" in capsys.readouterr().err
 
 
 def test_the_sarsop_fixture_layout_runs(tmp_path, capsys):

@@ -1,0 +1,77 @@
+"""Ctrl-C and SIGTERM for the command line: remove the temporary files, then stop.
+
+:func:`install` replaces the handlers of SIGINT and SIGTERM. Either removes the temporary
+files of the writes under way (:func:`compiler.atomic.remove_temporaries`) at once, then
+raises: SIGINT the usual :class:`KeyboardInterrupt` (which the solvers catch to return the
+best policy so far), SIGTERM :class:`Terminated`. :func:`compiler.cli.main` turns both into
+one line on stderr and exit code 130 or 143.
+
+Examples
+--------
+>>> previous = install()
+>>> signal.getsignal(signal.SIGTERM).__name__
+'_on_terminate'
+>>> restore(previous)
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from types import FrameType
+
+from compiler.atomic import remove_temporaries
+
+#: Exit codes of a process stopped by a signal, as a shell reports them (128 + the number).
+EXIT_INTERRUPTED = 128 + signal.SIGINT
+EXIT_TERMINATED = 128 + signal.SIGTERM
+HANDLED = (signal.SIGINT, signal.SIGTERM)
+
+
+class Terminated(BaseException):
+    """The process received SIGTERM (a ``BaseException``, as ``KeyboardInterrupt`` is)."""
+
+
+def _on_interrupt(signum: int, frame: FrameType | None) -> None:
+    remove_temporaries()
+    raise KeyboardInterrupt
+
+
+def _on_terminate(signum: int, frame: FrameType | None) -> None:
+    remove_temporaries()
+    raise Terminated(signum)
+
+
+def install() -> dict[int, object]:
+    """Handle SIGINT and SIGTERM as the module docstring says.
+
+    Returns
+    -------
+    dict
+        Signal number -> the handler it replaced, for :func:`restore`.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        return {}  # only the main thread may set handlers (and only it receives signals)
+    previous = {signum: signal.getsignal(signum) for signum in HANDLED}
+    signal.signal(signal.SIGINT, _on_interrupt)
+    signal.signal(signal.SIGTERM, _on_terminate)
+    return previous
+
+
+def ignore() -> None:
+    """Ignore further SIGINT and SIGTERM: the process is already on its way out."""
+    if threading.current_thread() is threading.main_thread():
+        for signum in HANDLED:
+            signal.signal(signum, signal.SIG_IGN)
+
+
+def restore(previous: dict[int, object]) -> None:
+    """Put back the handlers :func:`install` replaced.
+
+    Parameters
+    ----------
+    previous : dict
+        What :func:`install` returned.
+    """
+    for signum, handler in previous.items():
+        signal.signal(signum, handler)
