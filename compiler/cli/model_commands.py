@@ -230,7 +230,10 @@ def run_convert(args: argparse.Namespace) -> int:
     from compiler.io import format_of, load_model, save_model
 
     outputs.check_output_file(args.target, "the model")  # before reading a large IN
-    format_of(args.target)
+    try:
+        format_of(args.target)
+    except ModelFileError as err:  # located at the path it is about
+        raise ModelFileError(err.message, Location(args.target), err.hint) from None
     model = load_model(args.source)
     with _writing(Path(args.target)):
         save_model(model, args.target)
