@@ -4,7 +4,7 @@ The public IR is :class:`compiler.ir.model.Model` over :class:`compiler.ir.space
 :func:`compile_file` (:mod:`compiler.pipeline`) compiles a scenario, :func:`load_model` and
 :func:`save_model` (:mod:`compiler.io`) read and write every format.
 
-Every name but the errors' is re-exported lazily (PEP 562 module ``__getattr__``, as scipy
+Every name is re-exported lazily (PEP 562 module ``__getattr__``, as scipy
 does): importing :mod:`compiler` loads neither numpy nor scipy, so the ``pomdpc`` console script
 (``compiler.cli:main``, whose import runs this file first) reaches ``main`` at once and can set
 up its Ctrl-C handling before anything heavy is imported; importing :mod:`compiler.ir` does not
@@ -21,15 +21,16 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from compiler.errors import Location, ModelFileError, PomdpcError, PomdpcWarning, ScenarioError
-
 if TYPE_CHECKING:  # what the lazy names are, for type checkers and editors
+    from compiler.errors import Location, ModelFileError, PomdpcError, PomdpcWarning, ScenarioError
     from compiler.io import load_model, save_model
     from compiler.ir.belief import update as belief_update
     from compiler.ir.model import Model, expected_reward
     from compiler.ir.space import FactoredSpace, Variable
     from compiler.pipeline import compile_file, compile_scenario, compile_text
 
+#: Names of the errors (:mod:`compiler.errors`: difflib, dataclasses), imported on first use.
+ERROR_NAMES = ("Location", "ModelFileError", "PomdpcError", "PomdpcWarning", "ScenarioError")
 #: Names of the IR (:mod:`compiler.ir`, numpy and scipy), imported on first use.
 MODEL_NAMES = ("Model", "expected_reward")
 SPACE_NAMES = ("FactoredSpace", "Variable")
@@ -61,7 +62,11 @@ __all__ = [
 
 def __getattr__(name: str) -> object:
     """The lazily re-exported names: imports their module on first use (PEP 562)."""
-    if name in MODEL_NAMES:
+    if name in ERROR_NAMES:
+        from compiler import errors
+
+        value = getattr(errors, name)
+    elif name in MODEL_NAMES:
         from compiler.ir import model
 
         value = getattr(model, name)

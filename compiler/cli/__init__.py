@@ -20,6 +20,8 @@ place of the project where imports inside functions are the rule, for exactly th
 
 from __future__ import annotations
 
+import contextlib
+import os
 import sys
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
@@ -100,13 +102,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return _run(argv)
     except KeyboardInterrupt:
-        interrupts.ignore()  # a second Ctrl-C must not interrupt the goodbye
-        print("pomdpc: interrupted", file=sys.stderr)
-        return EXIT_INTERRUPTED
+        return _stopped("interrupted", EXIT_INTERRUPTED, own_process=argv is None)
     except interrupts.Terminated:
-        interrupts.ignore()
-        print("pomdpc: terminated", file=sys.stderr)
-        return EXIT_TERMINATED
+        return _stopped("terminated", EXIT_TERMINATED, own_process=argv is None)
     finally:
         # A caller of main() in its own process (the console script, ``python -m compiler``)
         # keeps the handlers until the interpreter exits; an in-process caller gets its own back.
@@ -114,8 +112,22 @@ def main(argv: Sequence[str] | None = None) -> int:
             interrupts.restore(previous)
 
 
+def _stopped(how: str, code: int, own_process: bool) -> int:
+    """Say how the command stopped; in a process of its own, end the process with ``code``."""
+    interrupts.ignore()  # a second Ctrl-C must not interrupt the goodbye
+    print(f"pomdpc: {how}", file=sys.stderr)
+    if not own_process:
+        return code
+    # Seen: a Ctrl-C landing in the imports of numpy or scipy, handled here, still made CPython
+    # end the process by SIGINT at exit (its flag of an unhandled KeyboardInterrupt, set in
+    # code an extension module ran, outlives the handling): end it now, with our code.
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError):
+            stream.flush()
+    os._exit(code)
+
+
 def _run(argv: Sequence[str] | None) -> int:
-    import os
     import warnings
 
     from compiler.errors import PomdpcError
