@@ -10,7 +10,15 @@ typed: a variable value written ``on`` or ``1`` is the name ``"on"`` / ``"1"``, 
 
 Refused with a located :class:`~compiler.errors.ScenarioError`: YAML syntax errors, duplicate
 mapping keys, non-scalar keys, merge keys (``<<``), and any tag other than the core ones
-(``!!python/object``, ``!custom``, ...).
+(``!!python/object``, ``!custom``, ...). Loading is bounded (docs/limits.md): a document may
+expand to at most :data:`MAX_NODES` nodes, aliases counted at their expanded size (a "billion
+laughs" file is refused at the alias that crosses the limit), and nest at most
+:data:`MAX_DEPTH` collections deep; an alias inside its own anchor is refused.
+
+Why this module is long: it is the one place YAML is read, and the located tree, its checked
+conversions (the one rule for numbers, :meth:`YamlNode.as_number`) and the bounded composer
+that builds the tree share the node type and the limits; split apart, each half would import
+the other's internals.
 
 Examples
 --------
@@ -47,6 +55,14 @@ _SCALAR_TAGS = {f"{_CORE}{t}" for t in ("str", "int", "float", "bool", "null")}
 _TEXT_TAGS = {f"{_CORE}timestamp", f"{_CORE}binary"}
 _MAPPING_TAGS = {f"{_CORE}map", f"{_CORE}omap"}
 _SEQUENCE_TAGS = {f"{_CORE}seq"}
+
+#: Nodes a document may expand to, aliases counted at their expanded size (docs/limits.md).
+MAX_NODES = 100_000
+#: Collections a document may nest inside each other (docs/limits.md).
+MAX_DEPTH = 100
+#: Environment variables that raise (or lower) the two limits.
+MAX_NODES_VARIABLE = "POMDPC_MAX_YAML_NODES"
+MAX_DEPTH_VARIABLE = "POMDPC_MAX_YAML_DEPTH"
 
 
 @dataclass(frozen=True, eq=False)
@@ -177,20 +193,117 @@ class YamlNode:
             raise self.error(f"{what} must not be empty")
         return name
 
-    def as_number(self, what: str, low: float | None = None, high: float | None = None) -> float:
-        """A finite number, optionally checked to lie in ``[low, high]``."""
+    def as_number(
+        self,
+        what: str,
+        low: float | None = None,
+        high: float | None = None,
+        *,
+        positive: bool = False,
+    ) -> float:
+        """The one rule for a number written in YAML: a number, finite, in range.
+
+        A number must be written as a number: quoted (``"0.5"``) or as text (``nan``) it is
+        refused, with the hint to drop the quotes when the text reads as a number. NaN and
+        infinities (``.nan``, ``.inf``) are refused; ``low``/``high`` bound it inclusively and
+        ``positive`` asks for more than 0. Every error names the accepted range.
+
+        Parameters
+        ----------
+        what : str
+            What the number is, for messages (``"discount"``).
+        low, high : float, optional
+            Inclusive bounds.
+        positive : bool
+            The number must be greater than 0.
+
+        Returns
+        -------
+        float
+
+        Examples
+        --------
+        >>> parse_yaml("p: 0.5")["p"].as_number("p", 0.0, 1.0)
+        0.5
+        >>> parse_yaml('p: "0.5"')["p"].as_number("p", 0.0, 1.0)
+        Traceback (most recent call last):
+        ...
+        compiler.errors.ScenarioError: <string>:1:4: error: p must be a number, not the text '0.5' (drop the quotes: write 0.5)
+        """  # noqa: E501
         if not self.is_scalar or isinstance(self.value, bool) or self.value is None:
             raise self.error(f"{what} must be a number, not {self.describe()}")
         if not isinstance(self.value, int | float):
-            raise self.error(f"{what} must be a number, not the text '{self.text}'")
-        number = float(self.value)
+            raise self.error(f"{what} must be a number, not the text '{self.text}'", self._hint())
+        try:
+            number = float(self.value)
+        except OverflowError:
+            raise self.error(f"{what} is too large ({len(self.text)} digits)") from None
+        bounded = low is not None or high is not None
+        in_range = f"write a number in {accepted_range(low, high)}" if bounded else None
         if math.isnan(number):
-            raise self.error(f"{what} is NaN")
+            raise self.error(f"{what} is NaN", in_range)
         if math.isinf(number):
-            raise self.error(f"{what} is infinite")
+            raise self.error(f"{what} is infinite", in_range)
         if (low is not None and number < low) or (high is not None and number > high):
-            raise self.error(f"{what} must lie in [{low:g}, {high:g}], not {self.text}")
+            raise self.error(f"{what} must lie in {accepted_range(low, high)}, not {self.text}")
+        if positive and number <= 0:
+            raise self.error(f"{what} must be greater than 0, not {self.text}")
         return number
+
+    def check_numbers(self, what: str, low: float | None = None, high: float | None = None) -> None:
+        """Apply :meth:`as_number` to every scalar under this node (list items, mapping values).
+
+        For a value that is a number or a (nested) list or mapping of numbers, such as an
+        op's ``values: [[0.9, 0.1], [0, 1]]``; each mistake is located at its own token.
+
+        Examples
+        --------
+        >>> parse_yaml("v: [[0.9, 0.1], [0, 1.5]]")["v"].check_numbers("values", 0, 1)
+        Traceback (most recent call last):
+        ...
+        compiler.errors.ScenarioError: <string>:1:21: error: values must lie in [0, 1], not 1.5
+        """
+        if self.is_scalar:
+            self.as_number(what, low, high)
+            return
+        children = self.value.values() if self.is_mapping else self.value
+        for child in children:
+            child.check_numbers(what, low, high)
+
+    def check_number_text(self, what: str) -> None:
+        """Refuse, under this node, every scalar that is text reading as a number.
+
+        For values that mix names and numbers (a ``product`` op's ``factors``, a similarity
+        op's ``metrics``): a quoted ``"0.5"`` or a plain ``nan`` there is a number written
+        wrong, refused by :meth:`as_number`'s rule.
+
+        Examples
+        --------
+        >>> parse_yaml("f: [identity, 1]")["f"].check_number_text("factors")
+        >>> parse_yaml("f: {a: nan}")["f"].check_number_text("factors")
+        Traceback (most recent call last):
+        ...
+        compiler.errors.ScenarioError: <string>:1:8: error: factors must be a number, not the text 'nan' (a number must be finite)
+        """  # noqa: E501
+        if self.is_scalar:
+            if isinstance(self.value, str) and _reads_as_number(self.text):
+                self.as_number(what)
+            elif isinstance(self.value, int | float) and not isinstance(self.value, bool):
+                self.as_number(what)
+            return
+        children = self.value.values() if self.is_mapping else self.value
+        for child in children:
+            child.check_number_text(what)
+
+    def _hint(self) -> str | None:
+        """Why a text scalar is not a number, when it looks like one."""
+        if not _reads_as_number(self.text):
+            return None
+        if not math.isfinite(float(self.text)):
+            return "a number must be finite"
+        if self.style in ("'", '"'):
+            return f"drop the quotes: write {self.text.strip()}"
+        return None
 
     def as_bool(self, what: str) -> bool:
         """A ``true`` / ``false`` scalar."""
@@ -213,13 +326,52 @@ class YamlNode:
         return self.value
 
 
-def load_yaml(path: str | os.PathLike[str]) -> YamlNode:
+def accepted_range(low: float | None, high: float | None) -> str:
+    """The accepted range of a number in words, for error messages.
+
+    Examples
+    --------
+    >>> accepted_range(0.0, 1.0), accepted_range(0.0, None), accepted_range(None, None)
+    ('[0, 1]', '[0, inf)', '(-inf, inf)')
+    """
+    left = "(-inf" if low is None else f"[{low:g}"
+    right = "inf)" if high is None else f"{high:g}]"
+    return f"{left}, {right}"
+
+
+def _reads_as_number(text: str) -> bool:
+    """True when Python's ``float()`` accepts ``text`` (``"0.5"``, ``"nan"``, ``"1e3"``)."""
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _positive_setting(name: str, default: int, filename: str) -> int:
+    """The positive integer in environment variable ``name``, or ``default`` when unset."""
+    raw = os.environ.get(name, "").strip()
+    if not raw:
+        return default
+    if not raw.isdigit() or int(raw) == 0:
+        raise ScenarioError(
+            f"environment variable {name} must be a positive integer, not {raw!r}",
+            Location(filename),
+        )
+    return int(raw)
+
+
+def load_yaml(
+    path: str | os.PathLike[str], *, max_nodes: int | None = None, max_depth: int | None = None
+) -> YamlNode:
     """Read a YAML file into a located :class:`YamlNode` tree.
 
     Parameters
     ----------
     path : path-like
         The file.
+    max_nodes, max_depth : int, optional
+        Loading limits (see :func:`parse_yaml`).
 
     Returns
     -------
@@ -229,7 +381,7 @@ def load_yaml(path: str | os.PathLike[str]) -> YamlNode:
     Raises
     ------
     ScenarioError
-        If the file is missing, unreadable, empty, or not valid YAML.
+        If the file is missing, unreadable, empty, not valid YAML, or past a loading limit.
 
     Examples
     --------
@@ -251,10 +403,16 @@ def load_yaml(path: str | os.PathLike[str]) -> YamlNode:
         raise ScenarioError(f"not UTF-8 text ({exc.reason})", Location(filename)) from None
     except OSError as exc:
         raise ScenarioError(f"cannot read: {exc.strerror}", Location(filename)) from None
-    return parse_yaml(text, filename)
+    return parse_yaml(text, filename, max_nodes=max_nodes, max_depth=max_depth)
 
 
-def parse_yaml(text: str, filename: str = "<string>") -> YamlNode:
+def parse_yaml(
+    text: str,
+    filename: str = "<string>",
+    *,
+    max_nodes: int | None = None,
+    max_depth: int | None = None,
+) -> YamlNode:
     """Parse YAML text into a located :class:`YamlNode` tree (see :func:`load_yaml`).
 
     Parameters
@@ -263,6 +421,12 @@ def parse_yaml(text: str, filename: str = "<string>") -> YamlNode:
         The YAML document.
     filename : str
         Used in locations.
+    max_nodes : int, optional
+        Nodes the document may expand to, an alias counted at the size of what it repeats;
+        default :data:`MAX_NODES` or the environment variable ``POMDPC_MAX_YAML_NODES``.
+    max_depth : int, optional
+        Collections that may nest inside each other; default :data:`MAX_DEPTH` or
+        ``POMDPC_MAX_YAML_DEPTH``.
 
     Returns
     -------
@@ -272,8 +436,20 @@ def parse_yaml(text: str, filename: str = "<string>") -> YamlNode:
     --------
     >>> parse_yaml("[1, two]", "f.yaml").to_python()
     [1, 'two']
-    """
-    loader = _SafeLoader(text)
+    >>> parse_yaml("a: &a [x, x, x]\\nb: [*a, *a]\\n", "f.yaml", max_nodes=12)
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ScenarioError: f.yaml:2:9: error: the document expands to more than 12 YAML nodes here (an alias repeats 4) (raise the limit with the environment variable POMDPC_MAX_YAML_NODES; see docs/limits.md)
+    >>> parse_yaml("[[[1]]]", "f.yaml", max_depth=2)
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ScenarioError: f.yaml:1:3: error: collections nest more than 2 deep here (raise the limit with the environment variable POMDPC_MAX_YAML_DEPTH; see docs/limits.md)
+    """  # noqa: E501
+    if max_nodes is None:
+        max_nodes = _positive_setting(MAX_NODES_VARIABLE, MAX_NODES, filename)
+    if max_depth is None:
+        max_depth = _positive_setting(MAX_DEPTH_VARIABLE, MAX_DEPTH, filename)
+    loader = _BoundedLoader(text, filename, max_depth)
     try:
         root = loader.get_single_node()
     except yaml.MarkedYAMLError as exc:
@@ -285,7 +461,7 @@ def parse_yaml(text: str, filename: str = "<string>") -> YamlNode:
     if root is None:
         raise ScenarioError("the file is empty", Location(filename, 1, 1))
     try:
-        return _Converter(filename, loader).convert(root)
+        return _Converter(filename, loader, max_nodes, max_depth).convert(root)
     finally:
         loader.dispose()
 
@@ -296,23 +472,125 @@ def _location(filename: str, mark: Any) -> Location:
     return Location(filename, mark.line + 1, mark.column + 1)
 
 
-class _Converter:
-    """Turns composed PyYAML nodes into YamlNodes, constructing only core scalars."""
+def _limit_hint(variable: str) -> str:
+    return f"raise the limit with the environment variable {variable}; see docs/limits.md"
 
-    def __init__(self, filename: str, loader: Any):
+
+class _Alias(yaml.Node):
+    """An alias as written: the node it repeats and where the ``*name`` is (to locate errors)."""
+
+    def __init__(self, target: yaml.Node, start_mark: Any, end_mark: Any):
+        super().__init__(target.tag, target.value, start_mark, end_mark)
+        self.target = target
+
+
+class _BoundedLoader(_SafeLoader):
+    """The safe loader, composing at most ``max_depth`` nested collections, aliases kept apart.
+
+    PyYAML's composer returns the anchored node itself for an alias; keeping an :class:`_Alias`
+    in its place lets :class:`_Converter` count what the alias repeats and locate the alias.
+    The composer recurses once per nesting level, so the depth is bounded here, before
+    Python's own recursion limit is reached.
+    """
+
+    def __init__(self, text: str, filename: str, max_depth: int):
+        super().__init__(text)
+        self.filename, self.max_depth, self.depth = filename, max_depth, 0
+
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
+        if self.check_event(yaml.AliasEvent):
+            event = self.get_event()
+            if event.anchor not in self.anchors:
+                raise yaml.composer.ComposerError(
+                    None, None, f"found undefined alias {event.anchor!r}", event.start_mark
+                )
+            return _Alias(self.anchors[event.anchor], event.start_mark, event.end_mark)
+        nests = self.check_event(yaml.SequenceStartEvent, yaml.MappingStartEvent)
+        if nests and self.depth >= self.max_depth:
+            raise ScenarioError(
+                f"collections nest more than {self.max_depth} deep here",
+                _location(self.filename, self.peek_event().start_mark),
+                _limit_hint(MAX_DEPTH_VARIABLE),
+            )
+        self.depth += nests
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= nests
+
+
+class _Converter:
+    """Turns composed PyYAML nodes into YamlNodes, constructing only core scalars.
+
+    Each composed node is converted once (an alias shares the converted node), while the
+    document's expanded size (an alias counted at the size of what it repeats) and expanded
+    depth are kept under the limits, so a "billion laughs" file costs no more than its text.
+    """
+
+    def __init__(self, filename: str, loader: Any, max_nodes: int, max_depth: int):
         self.filename = filename
         self.loader = loader
+        self.max_nodes, self.max_depth = max_nodes, max_depth
+        self.total = 0
+        #: id of a converted node -> (its YamlNode, expanded size, expanded height)
+        self.done: dict[int, tuple[YamlNode, int, int]] = {}
+        self.open: set[int] = set()
 
     def convert(self, node: yaml.Node) -> YamlNode:
+        return self._convert(node, 0)[0]
+
+    def _count(self, size: int, location: Location, alias: bool) -> None:
+        self.total += size
+        if self.total > self.max_nodes:
+            repeats = f" (an alias repeats {size})" if alias else ""
+            raise ScenarioError(
+                f"the document expands to more than {self.max_nodes} YAML nodes here{repeats}",
+                location,
+                _limit_hint(MAX_NODES_VARIABLE),
+            )
+
+    def _convert(self, node: yaml.Node, depth: int) -> tuple[YamlNode, int, int]:
+        """``(YamlNode, expanded size, expanded height)`` of ``node`` at nesting ``depth``."""
         location = _location(self.filename, node.start_mark)
+        if isinstance(node, _Alias):
+            target = node.target
+            if id(target) in self.open or id(target) not in self.done:
+                raise ScenarioError(
+                    "this alias repeats a value it is part of (an endless value)",
+                    location,
+                    "anchor a value and use its alias outside it",
+                )
+            converted, size, height = self.done[id(target)]
+            self._count(size, location, alias=True)
+            if depth + height > self.max_depth:
+                raise ScenarioError(
+                    f"collections nest more than {self.max_depth} deep through this alias",
+                    location,
+                    _limit_hint(MAX_DEPTH_VARIABLE),
+                )
+            return converted, size, height
+        self._count(1, location, alias=False)
+        self.open.add(id(node))
+        try:
+            result = self._convert_node(node, location, depth)
+        finally:
+            self.open.discard(id(node))
+        self.done[id(node)] = result
+        return result
+
+    def _convert_node(
+        self, node: yaml.Node, location: Location, depth: int
+    ) -> tuple[YamlNode, int, int]:
         if isinstance(node, yaml.ScalarNode):
-            return self._scalar(node, location)
+            return self._scalar(node, location), 1, 0
         if isinstance(node, yaml.SequenceNode):
             self._check_tag(node, _SEQUENCE_TAGS, location)
-            return YamlNode("sequence", [self.convert(child) for child in node.value], location)
+            children = [self._convert(child, depth + 1) for child in node.value]
+            converted = YamlNode("sequence", [child[0] for child in children], location)
+            return converted, *_size_and_height(children)
         if isinstance(node, yaml.MappingNode):
             self._check_tag(node, _MAPPING_TAGS, location)
-            return self._mapping(node, location)
+            return self._mapping(node, location, depth)
         raise ScenarioError(f"unsupported YAML node {type(node).__name__}", location)
 
     def _check_tag(self, node: yaml.Node, allowed: set[str], location: Location) -> None:
@@ -330,11 +608,16 @@ class _Converter:
         value = self.loader.construct_object(node)
         return YamlNode("scalar", value, location, node.value, style=node.style)
 
-    def _mapping(self, node: yaml.MappingNode, location: Location) -> YamlNode:
+    def _mapping(
+        self, node: yaml.MappingNode, location: Location, depth: int
+    ) -> tuple[YamlNode, int, int]:
         children: dict[str, YamlNode] = {}
         key_locations: dict[str, Location] = {}
+        sizes = []
         for key_node, value_node in node.value:
             key_location = _location(self.filename, key_node.start_mark)
+            if isinstance(key_node, _Alias):
+                key_node = key_node.target
             if not isinstance(key_node, yaml.ScalarNode):
                 raise ScenarioError("a mapping key must be a plain name", key_location)
             if key_node.tag == f"{_CORE}merge":
@@ -350,5 +633,15 @@ class _Converter:
                     f"duplicate key '{key}' (first written at line {first.line})", key_location
                 )
             key_locations[key] = key_location
-            children[key] = self.convert(value_node)
-        return YamlNode("mapping", children, location, "", key_locations)
+            child = self._convert(value_node, depth + 1)
+            children[key] = child[0]
+            sizes.append(child)
+        converted = YamlNode("mapping", children, location, "", key_locations)
+        return converted, *_size_and_height(sizes)
+
+
+def _size_and_height(children: list[tuple[YamlNode, int, int]]) -> tuple[int, int]:
+    """Expanded size and height of a collection from its converted children."""
+    size = 1 + sum(child[1] for child in children)
+    height = 1 + max((child[2] for child in children), default=0)
+    return size, height

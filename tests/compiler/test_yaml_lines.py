@@ -1,6 +1,11 @@
 """The line-aware YAML layer: locations, raw names, refused constructs, and agreement with
 ``yaml.safe_load`` on any plain data (hypothesis)."""
 
+import resource
+import subprocess
+import sys
+import time
+
 import pytest
 import yaml
 from hypothesis import given, settings
@@ -8,6 +13,7 @@ from hypothesis import strategies as st
 
 from compiler.errors import ScenarioError
 from compiler.yaml_lines import load_yaml, parse_yaml
+from tests.conftest import PROJECT
 
 TEXT = """\
 name: tiger
@@ -95,3 +101,111 @@ def test_plain_data_reads_as_safe_load_reads_it(data, flow_style):
     assert root.to_python() == yaml.safe_load(text)
     lines = text.count("\n") + 1
     assert 1 <= root.location.line <= lines
+
+
+# -- loading limits (docs/limits.md) -------------------------------------------------------------
+#: A "billion laughs": 9 levels of 9 aliases expand to 9^9 scalars from 342 bytes.
+BILLION_LAUGHS = '"lol"'.join(["a: &a [", ",", ",", ",", ",", ",", ",", ",", ",", "]\n"]) + "".join(
+    f"{b}: &{b} [{','.join([f'*{a}'] * 9)}]\n" for a, b in zip("abcdefgh", "bcdefghi", strict=True)
+)
+
+
+def test_an_alias_bomb_is_refused_at_the_alias_that_crosses_the_limit():
+    with pytest.raises(ScenarioError) as caught:
+        parse_yaml(BILLION_LAUGHS, "bomb.yaml")
+    message = str(caught.value)
+    assert message.startswith("bomb.yaml:6:8: error: the document expands to more than 100000")
+    assert "POMDPC_MAX_YAML_NODES" in message
+
+
+def test_aliases_count_at_their_expanded_size_and_the_limit_can_be_raised(monkeypatch):
+    text = "a: &a [x, x, x]\nb: [*a, *a, *a]\n"
+    assert parse_yaml(text, max_nodes=18).to_python()["b"] == [["x"] * 3] * 3
+    with pytest.raises(ScenarioError, match=r"2:13: error: .* more than 17 YAML nodes"):
+        parse_yaml(text, max_nodes=17)
+    monkeypatch.setenv("POMDPC_MAX_YAML_NODES", "17")
+    with pytest.raises(ScenarioError, match="more than 17 YAML nodes"):
+        parse_yaml(text)
+    monkeypatch.setenv("POMDPC_MAX_YAML_NODES", "many")
+    with pytest.raises(ScenarioError, match="POMDPC_MAX_YAML_NODES must be a positive integer"):
+        parse_yaml(text)
+
+
+def test_deep_nesting_is_refused_before_python_recursion_runs_out(monkeypatch):
+    with pytest.raises(ScenarioError, match=r"f.yaml:1:101: error: collections nest more than 100"):
+        parse_yaml("[" * 20000, "f.yaml")
+    assert parse_yaml("[" * 100 + "]" * 100).is_sequence
+    monkeypatch.setenv("POMDPC_MAX_YAML_DEPTH", "3")
+    with pytest.raises(ScenarioError, match="more than 3 deep"):
+        parse_yaml("a: {b: {c: [1]}}")
+
+
+def test_aliases_cannot_nest_past_the_depth_limit_or_into_themselves():
+    text = "a: &a [[1]]\nb: [[*a]]\n"
+    with pytest.raises(ScenarioError, match=r"2:6: error: collections nest more than 4 deep"):
+        parse_yaml(text, max_depth=4)
+    assert parse_yaml(text, max_depth=5)["b"].to_python() == [[[[1]]]]
+    with pytest.raises(ScenarioError, match="1:5: error: this alias repeats a value it is part of"):
+        parse_yaml("&a [*a]")
+    with pytest.raises(ScenarioError, match="undefined alias 'b'"):
+        parse_yaml("a: *b")
+
+
+CLI = "import sys; from compiler.cli import main; sys.exit(main(sys.argv[1:]))"
+
+
+def test_an_alias_bomb_compile_ends_fast_and_small(tmp_path):
+    """The CLI refuses the bomb within 5 s and 500 MB (peak RSS of the child process)."""
+    bomb = tmp_path / "bomb.yaml"
+    bomb.write_text(BILLION_LAUGHS)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    start = time.monotonic()
+    done = subprocess.run(
+        [sys.executable, "-c", CLI, "compile", str(bomb), "-o", str(tmp_path / "o.npz")],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=PROJECT,
+    )
+    elapsed = time.monotonic() - start
+    peak_kib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    assert done.returncode == 2, done.stderr
+    assert "more than 100000 YAML nodes" in done.stderr and "Traceback" not in done.stderr
+    assert elapsed < 5.0
+    # ru_maxrss is the largest child so far: a bigger earlier child would only make this stricter
+    assert max(peak_kib, before) < 500 * 1024
+
+
+# -- the one rule for numbers ----------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('p: "0.5"', r"1:4: error: p must be a number, not the text '0.5' \(drop the quotes"),
+        ("p: '1e-3'", r"p must be a number, not the text '1e-3' \(drop the quotes: write 1e-3\)"),
+        ("p: nan", r"p must be a number, not the text 'nan' \(a number must be finite\)"),
+        ('p: "inf"', r"not the text 'inf' \(a number must be finite\)"),
+        ("p: .inf", r"p is infinite \(write a number in \[0, 1\]\)"),
+        ("p: .NaN", r"p is NaN"),
+        ("p: 1" + "0" * 400, r"p is too large \(401 digits\)"),
+        ("p: -0.5", r"p must lie in \[0, 1\], not -0.5"),
+        ("p: [0.5]", r"p must be a number, not a sequence"),
+    ],
+)
+def test_a_number_is_written_as_a_finite_number_in_range(text, message):
+    with pytest.raises(ScenarioError, match=message):
+        parse_yaml(text)["p"].as_number("p", 0.0, 1.0)
+
+
+def test_half_open_ranges_and_positive_numbers_are_named():
+    with pytest.raises(ScenarioError, match=r"must lie in \[0, inf\), not -1"):
+        parse_yaml("-1").as_number("x", 0.0)
+    with pytest.raises(ScenarioError, match="x must be greater than 0, not 0"):
+        parse_yaml("0").as_number("x", positive=True)
+
+
+def test_number_text_is_refused_where_names_and_numbers_mix():
+    parse_yaml("[identity, {a: 0.5, b: [1, 2]}, uniform]").check_number_text("factors")
+    with pytest.raises(ScenarioError, match=r"1:15: error: .*'0.5' \(drop the quotes"):
+        parse_yaml('{a: {b: 1, c: "0.5"}}').check_number_text("factors")
+    with pytest.raises(ScenarioError, match="1:5: error: factors is infinite$"):
+        parse_yaml("{a: .inf}").check_number_text("factors")
