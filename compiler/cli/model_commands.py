@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from compiler.cli import outputs
+from compiler.cli.limit_options import add_limit_options
 from compiler.errors import Location, ModelFileError, PomdpcWarning, ScenarioError
 
 if TYPE_CHECKING:
@@ -42,7 +43,7 @@ def _command(
     parser = subparsers.add_parser(
         name, help=summary, description=f"{summary[0].upper()}{summary[1:]}. {details}"
     )
-    parser.set_defaults(handler=handler)
+    add_limit_options(parser, handler)  # every model command reads or compiles a model
     return parser
 
 

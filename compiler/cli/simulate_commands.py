@@ -18,6 +18,7 @@ import math
 from pathlib import Path
 
 from compiler.cli import options
+from compiler.cli.limit_options import add_limit_options
 from compiler.errors import PomdpcError
 
 
@@ -48,7 +49,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("--seed", type=options.seed, default=0, metavar="K", help="random seed (0)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
-    parser.set_defaults(handler=run_simulate)
+    add_limit_options(parser, run_simulate)
 
 
 def _finite(value: float) -> float | None:

@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 
 from compiler.cli import options, outputs
+from compiler.cli.limit_options import add_limit_options
 from compiler.errors import Location, ModelFileError
 
 #: The keys of :data:`solver.solve.METHODS`, in help order. Spelled out so that registering the
@@ -63,7 +64,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress display")
     parser.add_argument("--plot", metavar="FILE.png", help="write a convergence plot")
     parser.add_argument("--seed", type=options.seed, default=0, metavar="K", help="random seed (0)")
-    parser.set_defaults(handler=run_solve)
+    add_limit_options(parser, run_solve)
 
 
 def _finite(value: float) -> float | None:

@@ -45,6 +45,7 @@ from compiler.formats.cassandra.lexer import (
 )
 from compiler.formats.cassandra.tables import ALL, ProbabilityTable, RewardTable
 from compiler.ir.check import TOLERANCES, off_one, row_sum_message, row_sums
+from compiler.ir.limits import LimitError, check_nonzeros, check_space_size
 
 #: how a space's elements are named when the file gives only a count
 COUNT_PREFIX = {"states": "s", "actions": "a", "observations": "o"}
@@ -97,6 +98,7 @@ class CassandraParser:
         self.b0: np.ndarray | None = None
         self.start_at: int | None = None
         self.resets: list[tuple[int, int, int]] = []  # (action, state, statement)
+        self.written = 0  # entries wildcard statements wrote so far (see _count_writes)
         self.T: ProbabilityTable | None = None
         self.O: ProbabilityTable | None = None
         self.R: RewardTable | None = None
@@ -280,6 +282,7 @@ class CassandraParser:
             count = int(tokens[first])
             if count < 1:
                 raise self.error(f"'{key}:' needs at least one element", first)
+            self._check_size(key, count, first - 2)  # before the names are made
             names = [f"{COUNT_PREFIX[key]}{k}" for k in range(count)]
             self.counts.append(key)
             self.i = first + 1
@@ -300,6 +303,7 @@ class CassandraParser:
                     "names start with a letter and hold only letters, digits, '_' and '-'",
                 )
             names = tokens[first:end]
+            self._check_size(key, len(names), first - 2)
             self.i = end
             seen: dict[str, int] = {}
             for k, name in enumerate(names):
@@ -326,6 +330,12 @@ class CassandraParser:
             self.lookup["observations"] = dict(self.lookup["states"])
         n_s, n_a = len(self.names["states"]), len(self.names["actions"])
         n_z = len(self.names["observations"])
+        # the tables keep per-(action, state) bookkeeping and a dense |A| x |S| reward base
+        self._check_nonzeros(
+            n_a * max(n_s, n_z),
+            f"{n_s:,} states and {n_z:,} observations x {n_a:,} actions: the tables would hold",
+            self.declared_at.get("actions", self.i),
+        )
         self.T = ProbabilityTable(n_a, n_s, n_s)
         self.O = ProbabilityTable(n_a, n_s, n_z)
         self.R = RewardTable(n_a, n_s, n_z)
@@ -468,9 +478,11 @@ class CassandraParser:
             i = at + 3
             mode = tokens[i]
             if mode == "uniform":
+                self._count_writes(a, ALL, n_c, at)
                 table.set_block(a, ALL, ALL, 1.0 / n_c, k)
                 self.i = i + 1
             elif mode == "identity" and kind == "T":
+                self._count_writes(a, ALL, 1, at)
                 diagonal = np.arange(n_s)
                 table.set_matrix(a, diagonal, diagonal, np.ones(n_s), k)
                 self.i = i + 1
@@ -484,18 +496,24 @@ class CassandraParser:
             i = at + 5
             mode = tokens[i]
             if mode == "uniform":
+                self._count_writes(a, s, n_c, at)
                 table.set_block(a, s, ALL, 1.0 / n_c, k)
                 self.i = i + 1
             elif mode == "reset" and kind == "T":
+                self._count_writes(a, s, n_s, at)  # a reset row is the (dense) start belief
                 self.resets.append((a, s, k))
                 self.i = i + 1
             elif mode in ("identity", "reset"):
                 raise self.error(f"'{mode}' is not allowed here in a {kind}: statement", i)
             else:
-                table.set_row(a, s, self._numbers(i, n_c, f"the {kind} row", signed=False), k)
+                row = self._numbers(i, n_c, f"the {kind} row", signed=False)
+                self._count_writes(a, s, int(np.count_nonzero(row)), at)
+                table.set_row(a, s, row, k)
                 self.i = i + n_c
             return
         c = self._ref(col_key, at + 6)
+        if ALL in (a, s, c):
+            self._count_writes(a, s, n_c if c == ALL else 1, at)
         table.set_block(a, s, c, self._probability(at + 7, kind), k)
         self.i = at + 8
 
@@ -530,6 +548,31 @@ class CassandraParser:
             raise self.error(f"expected a reward, found {self._describe(at + 9)}", at + 9)
         table.set(a, s, s2, z, float(token), k)
         self.i = at + 10
+
+    # -- size limits (compiler.ir.limits), checked before anything of that size is made ----
+    def _check_size(self, key: str, count: int, at: int) -> None:
+        """Refuse a ``states:``/``actions:``/``observations:`` count over ``max_states``."""
+        try:
+            check_space_size(count, 1, key.removesuffix("s"))
+        except LimitError as exc:
+            raise exc.located(self.location(at)) from None
+
+    def _check_nonzeros(self, count: int, what: str, at: int) -> None:
+        try:
+            check_nonzeros(count, what)
+        except LimitError as exc:
+            raise exc.located(self.location(at)) from None
+
+    def _count_writes(self, a: int, s: int, per_row: int, at: int) -> None:
+        """Count the entries a wildcard statement writes (``per_row`` in each selected row).
+
+        The count is cumulative, so many statements that each fit cannot together pass
+        ``max_nonzeros``; single entries are not counted (the file's length bounds them).
+        """
+        n_actions = self.T.shape[0] if a == ALL else 1
+        n_rows = len(self.names["states"]) if s == ALL else 1
+        self.written += n_actions * n_rows * per_row
+        self._check_nonzeros(self.written, "the statements so far would write", at)
 
     # -- resolution ------------------------------------------------------------------
     def _finish(self) -> RawModel:

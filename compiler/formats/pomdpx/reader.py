@@ -8,8 +8,9 @@ by non-zero (:func:`~compiler.formats.pomdpx.factors.expand`); the ``<Func>`` s 
 ``R(s, a)`` (a reward on next-state or observation variables is taken in expectation).
 
 Everything wrong in a file raises :class:`~compiler.errors.ModelFileError` at the line of the
-element concerned; what SARSOP only warns about (rows not summing to 1, parent combinations
-with no distribution, ``uniform`` outside the initial belief, discount 1) loads with a located
+element concerned, a row not summing to 1 (beyond ``TOLERANCES.typed``, as for ``.pomdp``) at
+the ``<ProbTable>`` that wrote it; what SARSOP only warns about (parent combinations with no
+distribution, ``uniform`` outside the initial belief, discount 1) loads with a located
 :class:`~compiler.errors.PomdpcWarning`.
 """
 
@@ -25,9 +26,12 @@ from compiler.formats.cassandra.tables import coo_arrays, support_triples
 from compiler.formats.pomdpx.factors import DASH, STAR, FactorTable, expand, missing_rows
 from compiler.formats.pomdpx.xml_tree import Element
 from compiler.ir.check import TOLERANCES, off_one
+from compiler.ir.limits import LimitError, check_space_size, space_size
 
 #: how NumValues names its values, by kind of variable (SARSOP's convention)
 NUMBERED_PREFIX = {"state": "s", "obs": "o", "action": "a"}
+#: what a space of each kind of variable counts, for the size limit's message
+SPACE_KINDS = {"state": "state", "obs": "observation", "action": "action"}
 SOURCE = "__source"  # digits slot holding the flat index an expansion started from
 
 
@@ -119,6 +123,7 @@ class PomdpxReader:
                 self._state_var(element)
             elif tag == "obsvar":
                 self.obs_vars.append(self._declare(element, "vname", "obs", "obs"))
+                self._check_size([o.size for o in self.obs_vars], "observation", element)
             elif tag == "actionvar":
                 if self.action is not None:
                     raise self.error("more than one <ActionVar>", element, "SARSOP supports one")
@@ -142,6 +147,14 @@ class PomdpxReader:
         prev.observed = curr.observed = observed in ("true", "1")
         curr.values, curr.index = prev.values, prev.index
         self.state_vars.append((prev, curr))
+        self._check_size([p.size for p, _ in self.state_vars], "state", element)
+
+    def _check_size(self, sizes: list[int], kind: str, element: Element) -> None:
+        """Refuse, at the declaration that passes it, a space over ``max_states``."""
+        try:
+            check_space_size(space_size(sizes), len(sizes), kind)
+        except LimitError as exc:
+            raise exc.located(Location(self.path, element.line, element.column)) from None
 
     def _declare(
         self, element: Element, attribute: str, kind: str, values_of: str | None, state: int = -1
@@ -171,6 +184,7 @@ class PomdpxReader:
                 raise self.error(
                     f"<NumValues> must be a positive integer, not '{count.text}'", count
                 )
+            self._check_size([int(count.text)], SPACE_KINDS[kind], count)  # before the names
             return [f"{NUMBERED_PREFIX[kind]}{k}" for k in range(int(count.text))]
         raise self.error(f"<{element.tag}> has neither <ValueEnum> nor <NumValues>", element)
 
@@ -300,22 +314,35 @@ class PomdpxReader:
                 element,
             )
         if not is_func and values.size and values.min() < 0:
-            raise self.error(f"<{tag}> holds a negative probability", element)
+            raise self.error(
+                f"<{tag}> holds the negative probability {float(values.min()):.12g}", element
+            )
         return values
 
     def _check_sums(
         self, table: FactorTable, element: Element, child: str, parents: list[str]
     ) -> None:
+        """Refuse a row that is not a distribution, at the Entry that wrote it last.
+
+        The tolerance is the checker's for typed-in files (:data:`TOLERANCES` ``.typed``, as
+        for ``.pomdp``); an absent row (no Entry gives it) is SARSOP's "missing transitions",
+        warned about when the joint model is built.
+        """
         keys, sums = table.row_sums()
-        # a typed-in file: warn beyond the typed tolerance (SARSOP itself warns beyond 1e-6)
         bad = np.flatnonzero(off_one(sums, TOLERANCES.typed))
-        if bad.size:
-            where = self._describe(parents, table.decode_row(int(keys[bad[0]])))
-            self.warn(
-                f"the distribution of '{child}' given {where} sums to {float(sums[bad[0]])!r}"
-                + (f" ({bad.size - 1} more rows too)" if bad.size > 1 else ""),
-                element,
-            )
+        if not bad.size:
+            return
+        key = int(keys[bad[0]])
+        given = f" given {self._describe(parents, table.decode_row(key))}" if parents else ""
+        entries = element.child("Parameter").all("Entry")  # _factor checked it is there
+        entry = entries[table.last_entry(key)]
+        located = entry.child("ProbTable") or entry
+        raise self.error(
+            f"the distribution of '{child}'{given} sums to {float(sums[bad[0]]):.12g}, not 1"
+            + (f" ({bad.size - 1} more rows too)" if bad.size > 1 else ""),
+            located,
+            f"each distribution must add up to 1 within {TOLERANCES.typed}",
+        )
 
     def _describe(self, parents: list[str], digits: list[int]) -> str:
         if not parents:
