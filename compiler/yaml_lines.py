@@ -203,9 +203,9 @@ class YamlNode:
     ) -> float:
         """The one rule for a number written in YAML: a number, finite, in range.
 
-        A number must be written as a number: quoted (``"0.5"``) or as text (``nan``) it is
-        refused, with the hint to drop the quotes when the text reads as a number. NaN and
-        infinities (``.nan``, ``.inf``) are refused; ``low``/``high`` bound it inclusively and
+        A number must be written as a number: quoted (``"0.5"``) it is refused, with the hint
+        to drop the quotes; a plain ``1e-3`` (text to YAML 1.1) is the number it reads as. NaN
+        and infinities (``.nan``, ``nan``, ``.inf``) are refused; ``low``/``high`` bound it inclusively and
         ``positive`` asks for more than 0. Every error names the accepted range.
 
         Parameters
@@ -232,10 +232,14 @@ class YamlNode:
         """  # noqa: E501
         if not self.is_scalar or isinstance(self.value, bool) or self.value is None:
             raise self.error(f"{what} must be a number, not {self.describe()}")
-        if not isinstance(self.value, int | float):
-            raise self.error(f"{what} must be a number, not the text '{self.text}'", self._hint())
+        value = self.value
+        if isinstance(value, str) and self.style is None and _reads_as_number(self.text):
+            value = float(self.text)  # a plain 1e-3 is a number, though YAML 1.1 reads text
+        if not isinstance(value, int | float):
+            hint = number_text_hint(self.text)
+            raise self.error(f"{what} must be a number, not the text '{self.text}'", hint)
         try:
-            number = float(self.value)
+            number = float(value)
         except OverflowError:
             raise self.error(f"{what} is too large ({len(self.text)} digits)") from None
         bounded = low is not None or high is not None
@@ -283,7 +287,7 @@ class YamlNode:
         >>> parse_yaml("f: {a: nan}")["f"].check_number_text("factors")
         Traceback (most recent call last):
         ...
-        compiler.errors.ScenarioError: <string>:1:8: error: factors must be a number, not the text 'nan' (a number must be finite)
+        compiler.errors.ScenarioError: <string>:1:8: error: factors is NaN
         """  # noqa: E501
         if self.is_scalar:
             if isinstance(self.value, str) and _reads_as_number(self.text):
@@ -294,16 +298,6 @@ class YamlNode:
         children = self.value.values() if self.is_mapping else self.value
         for child in children:
             child.check_number_text(what)
-
-    def _hint(self) -> str | None:
-        """Why a text scalar is not a number, when it looks like one."""
-        if not _reads_as_number(self.text):
-            return None
-        if not math.isfinite(float(self.text)):
-            return "a number must be finite"
-        if self.style in ("'", '"'):
-            return f"drop the quotes: write {self.text.strip()}"
-        return None
 
     def as_bool(self, what: str) -> bool:
         """A ``true`` / ``false`` scalar."""
@@ -337,6 +331,21 @@ def accepted_range(low: float | None, high: float | None) -> str:
     left = "(-inf" if low is None else f"[{low:g}"
     right = "inf)" if high is None else f"{high:g}]"
     return f"{left}, {right}"
+
+
+def number_text_hint(text: str) -> str | None:
+    """The hint for a number written as text (quoted), or None when it does not read as one.
+
+    Examples
+    --------
+    >>> number_text_hint("0.5"), number_text_hint("nan"), number_text_hint("high")
+    ('drop the quotes: write 0.5', 'a number must be finite', None)
+    """
+    if not _reads_as_number(text):
+        return None
+    if not math.isfinite(float(text)):
+        return "a number must be finite"
+    return f"drop the quotes: write {text.strip()}"
 
 
 def _reads_as_number(text: str) -> bool:

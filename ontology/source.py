@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from compiler.errors import Location, OntologyError, PomdpcError, did_you_mean
-from compiler.yaml_lines import YamlNode, load_yaml, parse_yaml
+from compiler.yaml_lines import YamlNode, load_yaml, number_text_hint, parse_yaml
 
 #: Parameter types: how a value is checked and how it is stored in OWL.
 PARAMETER_TYPES: dict[str, str] = {
@@ -266,7 +266,10 @@ def check_value(kind: str, value: Any, name: str, location: Location | None) -> 
     """
     if kind in ("probability", "number"):
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise OntologyError(f"parameter '{name}' must be a number, not {value!r}", location)
+            hint = number_text_hint(value) if isinstance(value, str) else None
+            raise OntologyError(
+                f"parameter '{name}' must be a number, not {value!r}", location, hint
+            )
         number = float(value)
         if not math.isfinite(number):
             raise OntologyError(f"parameter '{name}' must be finite, not {value!r}", location)

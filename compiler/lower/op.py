@@ -301,6 +301,8 @@ def check_op(
                 ("params", name),
                 at_key=True,
             )
+    for name, space in (("metrics", observations), ("factors", states)):
+        _check_variable_keys(op.params.get(name), space, ("params", name))
     _check_finite(op.params, ("params",))
     if typed and op.function == "set" and op.table in ("T", "O"):
         for name in PROBABILITY_PARAMS:
@@ -314,6 +316,22 @@ def check_op(
                 at_key=True,
             )
         parse_effect(observations if op.table == "O" else states, op.params[EFFECT_PARAM])
+
+
+def _check_variable_keys(spec: Any, space: FactoredSpace, path: OpPath) -> None:
+    """The keys of a per-variable parameter (``metrics``, ``factors``) must name variables.
+
+    The mistake is located at the misspelt key, not at the op (``at_key``).
+    """
+    if not isinstance(spec, Mapping):
+        return  # the function that reads the parameter says what it must be
+    for variable in spec:
+        try:
+            space.position(str(variable))
+        except PatternError as exc:
+            raise OpError(
+                f"{exc.message} in {_show_path(path)}", exc.hint, (*path, variable), at_key=True
+            ) from None
 
 
 def _check_finite(value: Any, path: OpPath) -> None:

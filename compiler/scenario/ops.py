@@ -26,12 +26,28 @@ import numpy as np
 
 from compiler.errors import ScenarioError
 from compiler.ir.space import SEPARATOR, WILDCARD, FactoredSpace, Pattern, PatternError
-from compiler.lower.op import Op, OpError, check_op
+from compiler.lower.op import PROBABILITY_PARAMS, Op, OpError, check_op
 from compiler.scenario.spaces import ScenarioSpaces
 from compiler.yaml_lines import YamlNode
 
 OP_KEYS = ("function", "table", "actions", "rows", "cols", "params")
 REWARD_KEYS = ("actions", "states", "value")
+#: Op parameters that hold a number or a (nested) list of numbers, and the inclusive range a
+#: typed-in one must lie in (``"positive"``: greater than 0). A ``set`` on T or O further keeps
+#: its :data:`~compiler.lower.op.PROBABILITY_PARAMS` in [0, 1].
+NUMBER_PARAMS: dict[str, tuple[float | None, float | None] | str] = {
+    "value": (None, None),
+    "values": (None, None),
+    "probability": (0.0, 1.0),
+    "factor": (None, None),
+    "weight": (0.0, 1.0),
+    "shift": (None, None),
+    "sigma": "positive",
+    "cutoff": "positive",
+}
+#: Op parameters that mix names and numbers (``identity``, ``[[9, 1], [1, 9]]``): text there
+#: that reads as a number is a number written wrong.
+MIXED_PARAMS = ("factors", "metrics")
 
 
 def _pattern_error(node: YamlNode, exc: PatternError, what: str) -> ScenarioError:
@@ -151,6 +167,40 @@ def _located(node: YamlNode, error: OpError) -> ScenarioError:
     return target.error(error.message, error.hint)
 
 
+def check_param_numbers(function: str, table: str, params: YamlNode) -> None:
+    """Apply the one number rule (:meth:`YamlNode.as_number`) to an op's number parameters.
+
+    Each number is checked at its own token: written as a number (``"0.5"`` is refused with
+    the hint to drop the quotes), finite, and in the parameter's range (:data:`NUMBER_PARAMS`;
+    probabilities of a ``set`` on T or O in [0, 1]). Unknown parameters are left to
+    :func:`~compiler.lower.op.check_op`.
+
+    Examples
+    --------
+    >>> from compiler.yaml_lines import parse_yaml
+    >>> check_param_numbers("add", "R", parse_yaml('{value: "0.5"}'))
+    Traceback (most recent call last):
+    ...
+    compiler.errors.ScenarioError: <string>:1:9: error: parameter 'value' must be a number, not the text '0.5' (drop the quotes: write 0.5)
+    """  # noqa: E501
+    if not params.is_mapping:
+        return  # check_op says what params must be
+    probabilities = function == "set" and table in ("T", "O")
+    for name, _, value in params.entries():
+        what = f"parameter '{name}'"
+        if name in MIXED_PARAMS:
+            value.check_number_text(what)
+        if name not in NUMBER_PARAMS:
+            continue
+        bounds = NUMBER_PARAMS[name]
+        if probabilities and name in PROBABILITY_PARAMS:
+            value.check_numbers(f"probability '{name}'", 0.0, 1.0)
+        elif bounds == "positive":
+            value.as_number(what, positive=True)
+        else:
+            value.check_numbers(what, *bounds)
+
+
 def _optional_pattern(node: YamlNode, key: str, space: FactoredSpace) -> Pattern:
     """The pattern under ``key``, or ``"*"`` when the key is left out."""
     return parse_pattern(node[key], space, key) if key in node else WILDCARD
@@ -175,6 +225,8 @@ def parse_op(node: YamlNode, spaces: ScenarioSpaces) -> Op:
     """
     node.check_keys(OP_KEYS, "an op", required=("function", "table"))
     params = node.get("params")
+    if params is not None:
+        check_param_numbers(node["function"].text, node["table"].text, params)
     written = Op(
         function=node["function"].as_name("function"),
         table=node["table"].as_name("table"),

@@ -182,7 +182,7 @@ def test_an_alias_bomb_compile_ends_fast_and_small(tmp_path):
     [
         ('p: "0.5"', r"1:4: error: p must be a number, not the text '0.5' \(drop the quotes"),
         ("p: '1e-3'", r"p must be a number, not the text '1e-3' \(drop the quotes: write 1e-3\)"),
-        ("p: nan", r"p must be a number, not the text 'nan' \(a number must be finite\)"),
+        ("p: nan", r"p is NaN \(write a number in \[0, 1\]\)"),
         ('p: "inf"', r"not the text 'inf' \(a number must be finite\)"),
         ("p: .inf", r"p is infinite \(write a number in \[0, 1\]\)"),
         ("p: .NaN", r"p is NaN"),
@@ -194,6 +194,10 @@ def test_an_alias_bomb_compile_ends_fast_and_small(tmp_path):
 def test_a_number_is_written_as_a_finite_number_in_range(text, message):
     with pytest.raises(ScenarioError, match=message):
         parse_yaml(text)["p"].as_number("p", 0.0, 1.0)
+
+
+def test_a_plain_number_yaml_reads_as_text_is_the_number_it_reads_as():
+    assert parse_yaml("p: 1e-3")["p"].as_number("p", 0.0, 1.0) == 0.001
 
 
 def test_half_open_ranges_and_positive_numbers_are_named():
