@@ -31,6 +31,7 @@ import dataclasses
 import os
 
 from compiler.ir.check import TOLERANCES
+from compiler.ir.limits import LimitError
 from compiler.ir.model import Model
 from compiler.lower.build import compile_ops
 from compiler.scenario.check import check_observed, check_rows
@@ -152,18 +153,21 @@ def lower_scenario(scenario: Scenario) -> Model:
     metadata = {"scenario": scenario.path}
     if scenario.description:
         metadata["description"] = scenario.description
-    return compile_ops(
-        spaces.states,
-        spaces.actions,
-        spaces.observations,
-        list(scenario.ops),
-        b0=scenario.b0,
-        discount=scenario.discount,
-        labels=scenario.labels,
-        name=scenario.name,
-        sense=scenario.sense,
-        metadata=metadata,
-    )
+    try:
+        return compile_ops(
+            spaces.states,
+            spaces.actions,
+            spaces.observations,
+            list(scenario.ops),
+            b0=scenario.b0,
+            discount=scenario.discount,
+            labels=scenario.labels,
+            name=scenario.name,
+            sense=scenario.sense,
+            metadata=metadata,
+        )
+    except LimitError as exc:  # |S| x |A| over max_nonzeros, refused before any op: the file
+        raise exc.located(exc.location or scenario.location) from None
 
 
 def check_compiled(model: Model, scenario: Scenario) -> None:
