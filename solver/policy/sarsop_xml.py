@@ -54,6 +54,9 @@ Examples
 <Vector action="1" obsValue="0">-34.2607 -50.0691 </Vector>
 >>> read_policy(path).vectors.tolist() == policy.vectors.tolist()
 True
+
+Why this module is long: the writer and the reader of one file format, with the MOMDP layout
+both need, belong together; a third of the lines are docstrings.
 """
 
 from __future__ import annotations
@@ -68,7 +71,7 @@ import numpy as np
 
 from compiler.atomic import atomic_text
 from compiler.errors import Location, ModelFileError
-from compiler.ir.model import Model
+from compiler.ir.model import Model, describe_content
 from solver.policy.alpha import AlphaVectorPolicy
 from solver.policy.momdp import Layout, MomdpLayout, policy_layout
 
@@ -204,6 +207,36 @@ class _PolicyParser:
         self.parser.EndElementHandler = self.end
         self.parser.CharacterDataHandler = self.text.append
 
+    def _refuse_entities(self, data: bytes) -> None:
+        """Raise at the ``<!DOCTYPE>`` of a file declaring an entity (expat would expand an
+        internal one, an entity bomb among them, and silently drop an external one)."""
+
+        doctype_at = [0]
+
+        def start_doctype(*_: object) -> None:
+            # expat is past '<!DOCTYPE name [' by now: step back to its '<'
+            doctype_at[0] = data.rfind(b"<!DOCTYPE", 0, self.parser.CurrentByteIndex + 1)
+
+        def entity(name: str, is_parameter: bool, *declaration: str | None) -> None:
+            system_id = declaration[2]  # (value, base, systemId, publicId, notationName)
+            start = doctype_at[0]
+            line = data.count(b"\n", 0, max(start, 0)) + 1
+            column = max(start, 0) - (data.rfind(b"\n", 0, max(start, 0)) + 1) + 1
+            kind = "parameter entity" if is_parameter else "entity"
+            described = (
+                f"external {kind} '{name}' (SYSTEM '{system_id}')"
+                if system_id is not None
+                else f"{kind} '{name}'"
+            )
+            raise ModelFileError(
+                f"the <!DOCTYPE> declares the {described}; entity declarations are refused",
+                Location(str(self.path), line, column),
+                "a SARSOP policy needs no DTD; remove the <!DOCTYPE>",
+            )
+
+        self.parser.StartDoctypeDeclHandler = start_doctype
+        self.parser.EntityDeclHandler = entity
+
     def here(self) -> Location:
         return Location(
             str(self.path), self.parser.CurrentLineNumber, self.parser.CurrentColumnNumber + 1
@@ -297,10 +330,16 @@ class _PolicyParser:
 
     def parse(self) -> _RawPolicy:
         data = self.path.read_bytes()
-        if not data.lstrip().startswith(b"<"):
+        content = describe_content(data[:4096])
+        if content != "UTF-16 text" and not data.lstrip(b"\xef\xbb\xbf").lstrip().startswith(b"<"):
+            what = "text that does not start with '<'" if content == "text" else content
+            hint = "expected a SARSOP .policy XML file"
+            if content == "a zip archive":
+                hint = "is it a pomdpc .npz policy? name it .npz"
             raise ModelFileError(
-                "not an XML file", Location(str(self.path), 1, 1), "expected a SARSOP .policy"
+                f"not an XML file (it is {what})", Location(str(self.path), 1, 1), hint
             )
+        self._refuse_entities(data)
         try:
             self.parser.Parse(data, True)
         except xml.parsers.expat.ExpatError as exc:

@@ -47,8 +47,8 @@ import scipy.sparse as sp
 from compiler.atomic import atomic_text
 from compiler.errors import Location, ModelFileError, PomdpcWarning, ValidationError
 from compiler.formats.cassandra.parser import COUNT_PREFIX, KEYWORDS, CassandraParser
-from compiler.ir.check import unrevealed_observed
-from compiler.ir.model import Model
+from compiler.ir.check import TOLERANCES, refuse_invalid, unrevealed_observed
+from compiler.ir.model import Model, describe_content
 from compiler.ir.space import FactoredSpace, Variable
 
 #: the variable names a flat space read from a ``.pomdp`` file gets
@@ -154,6 +154,9 @@ def read(path: str | os.PathLike[str]) -> Model:
     if header is not None:
         comment = Location(str(file), text.count("\n", 0, header.start()) + 1, 1)
         found += _unmark_unrevealed(model, comment)
+    # the one checker, as every reader applies it (issue 11): the parser has refused rows and
+    # start beliefs at their lines; this catches whatever else the checker calls an error
+    refuse_invalid(model, TOLERANCES.typed, Location(str(file)), empty_rows="warning")
     for warning in found:
         warnings.warn(warning, stacklevel=2)
     model.metadata["warnings"] = [w.format() for w in found]
@@ -234,8 +237,29 @@ def read_file_bytes(file: Path) -> bytes:
         raise ModelFileError(f"cannot read the file: {exc.strerror}", Location(str(file))) from None
 
 
+#: What :func:`~compiler.ir.model.describe_content` calls files that are no ``.pomdp`` text.
+NOT_POMDP_TEXT = (
+    "an empty file",
+    "a blank file",
+    "a zip archive",
+    "binary data",
+    "UTF-16 text",
+    "UTF-32 text",
+)
+
+
 def _read_text(file: Path) -> str:
     data = read_file_bytes(file)
+    content = describe_content(data[:4096])
+    if content in NOT_POMDP_TEXT:
+        hint = None if content.endswith("file") else "a .pomdp file is plain text"
+        if content == "a zip archive":
+            hint = "is it a pomdpc .npz model? name it .npz"
+        elif content.startswith("UTF-"):
+            hint = "re-save it as UTF-8, e.g. with iconv -f UTF-16 -t UTF-8"
+        raise ModelFileError(
+            f"not a .pomdp file (it is {content})", Location(str(file), 1, 1), hint
+        )
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:

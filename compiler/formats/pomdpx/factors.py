@@ -55,6 +55,7 @@ class FactorTable:
         self.row_keys = np.zeros(0, dtype=np.int64)
         self.cols = np.zeros(0, dtype=np.int64)
         self.values = np.zeros(0)
+        self.entries = np.zeros(0, dtype=np.int64)
 
     def dash_shape(self, positions: list[int]) -> tuple[int, ...]:
         """Shape of the table an Entry with these positions must give (its ``-`` sizes)."""
@@ -145,13 +146,14 @@ class FactorTable:
         alive = seqs > cleared
         keys, values, seqs = keys[alive], values[alive], seqs[alive]
         order = np.lexsort((seqs, keys))
-        keys, values = keys[order], values[order]
+        keys, values, seqs = keys[order], values[order], seqs[order]
         last = np.append(keys[1:] != keys[:-1], True) if keys.size else np.zeros(0, bool)
-        keys, values = keys[last], values[last]
+        keys, values, seqs = keys[last], values[last], seqs[last]
         child = int(self.sizes[-1])
         nonzero = values != 0.0
         self.row_keys, self.cols = keys[nonzero] // child, keys[nonzero] % child
         self.values = values[nonzero]
+        self.entries = seqs[nonzero] // 2  # the Entry (file order) that wrote each non-zero
 
     def parent_key(self, parent_digits: list[np.ndarray], count: int) -> np.ndarray:
         """The row keys of ``count`` parent configurations (one index array per parent)."""
@@ -167,6 +169,10 @@ class FactorTable:
             return self.row_keys, self.values
         starts = np.flatnonzero(np.append(True, self.row_keys[1:] != self.row_keys[:-1]))
         return self.row_keys[starts], np.add.reduceat(self.values, starts)
+
+    def last_entry(self, key: int) -> int:
+        """The number (file order) of the last Entry that wrote a non-zero of row ``key``."""
+        return int(self.entries[self.row_keys == key].max())
 
     def decode_row(self, key: int) -> list[int]:
         """Parent value indices of a row key."""

@@ -53,7 +53,7 @@ from compiler.formats.cassandra.file import read_file_bytes
 from compiler.formats.pomdpx.reader import PomdpxReader, build_arrays
 from compiler.formats.pomdpx.writer import NAMES_HEADER, write_pomdpx, written_spaces
 from compiler.formats.pomdpx.xml_tree import parse_text
-from compiler.ir.check import unrevealed_observed
+from compiler.ir.check import TOLERANCES, check_model, errors, unrevealed_observed
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
 
@@ -81,8 +81,10 @@ def read(path: str | os.PathLike[str]) -> Model:
     Raises
     ------
     ModelFileError
-        At the line of the offending element: malformed XML, unknown variables or values,
-        tables of the wrong length, non-TBL parameters, a missing file.
+        At the line of the offending element: malformed XML, a file that is not XML or
+        declares entities, unknown variables or values, tables of the wrong length, non-TBL
+        parameters, a row or initial belief that is not a distribution (beyond
+        ``TOLERANCES.typed``), a missing file.
 
     Examples
     --------
@@ -157,7 +159,28 @@ def read(path: str | os.PathLike[str]) -> Model:
     folded = fold_unrevealed(model, replace_placeholder=not reader.obs_vars)
     if folded:
         model.metadata["folded_into_observations"] = folded
+    _refuse_joint_errors(model, reader)
     return model
+
+
+#: The section of a POMDPX file each table of the joint model is built from.
+SECTION_OF_TABLE = {"T": "StateTransitionFunction", "O": "ObsFunction", "b0": "InitialStateBelief"}
+
+
+def _refuse_joint_errors(model: Model, reader: PomdpxReader) -> None:
+    """Apply the one checker to the joint model, as every reader does (issue 11).
+
+    Each factor's rows are checked where they are written; the product of several factors
+    each within ``TOLERANCES.typed`` of 1 may still drift further, and this is where that (or
+    any other checker error) is refused, at the section the table comes from. Rows no Entry
+    gives (SARSOP's "missing transitions") stay the reader's warning.
+    """
+    bad = errors(check_model(model, TOLERANCES.typed, reachability=False, empty_rows="warning"))
+    if not bad:
+        return
+    section = reader.root.child(SECTION_OF_TABLE.get(bad[0].table or "", "")) or reader.root
+    more = f" (and {len(bad) - 1} more errors)" if len(bad) > 1 else ""
+    raise reader.error(bad[0].message + more, section)
 
 
 def fold_unrevealed(model: Model, replace_placeholder: bool = False) -> list[str]:

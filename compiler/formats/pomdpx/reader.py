@@ -12,6 +12,10 @@ element concerned, a row not summing to 1 (beyond ``TOLERANCES.typed``, as for `
 the ``<ProbTable>`` that wrote it; what SARSOP only warns about (parent combinations with no
 distribution, ``uniform`` outside the initial belief, discount 1) loads with a located
 :class:`~compiler.errors.PomdpcWarning`.
+
+Why this module is long: it is the one place that turns each POMDPX element into arrays and
+says, located at that element, what is wrong with it; splitting the declarations from the
+factors would only pass the reader's state between two modules.
 """
 
 from __future__ import annotations

@@ -165,10 +165,6 @@ def test_transition_may_depend_on_another_next_state_variable(tmp_path):
             "no distribution of 'x_1' given act=stay, x_0=a",
         ),
         (
-            B0 + T_IDENTITY + O_HALF.replace("0.5", "0.6") + reward("act", ("*", 0)),
-            "sums to 1.2",
-        ),
-        (
             B0
             + T_IDENTITY
             + O_HALF.replace(
@@ -179,7 +175,8 @@ def test_transition_may_depend_on_another_next_state_variable(tmp_path):
             "'uniform' only in <InitialStateBelief>",
         ),
     ],
-    ids=["missing-row", "bad-sum", "uniform-outside-b0"],
+    # "bad-sum" moved to test_distributions.py: issue 11 makes it an error
+    ids=["missing-row", "uniform-outside-b0"],
 )
 def test_what_sarsop_only_warns_about_loads_with_a_located_warning(tmp_path, body, fragment):
     m = load(tmp_path, flat_file(body), expect_warning=True)
