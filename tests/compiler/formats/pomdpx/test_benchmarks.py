@@ -8,10 +8,11 @@ import warnings
 import numpy as np
 import pytest
 
+from compiler.cli import main
 from compiler.errors import ValidationError
 from compiler.formats.cassandra import file as cassandra
 from compiler.formats.pomdpx import file as pomdpx
-from compiler.ir.check import unrevealed_observed
+from compiler.ir.check import TOLERANCES, check_model, errors, load_npz, unrevealed_observed
 from tests.compiler.formats.cassandra.test_benchmarks import listed_sizes
 from tests.compiler.formats.pomdpx.test_roundtrip import schema
 from tests.conftest import BENCHMARK_MODELS, needs_shared, shared_models
@@ -105,3 +106,41 @@ def test_huge_rocksample_reads():
     model, messages = quietly(pomdpx.read, BENCHMARK_MODELS / HUGE)
     assert model.num_states == 249856 and model.observed_variables == ["robot"]
     assert messages == []
+
+
+#: every benchmark file (issue 11): RockSample_11_11 only with POMDPC_SLOW_TESTS=1, as above
+CHECKED = ALL + ([BENCHMARK_MODELS / HUGE] if os.environ.get("POMDPC_SLOW_TESTS") else [])
+#: the checker's warnings each quirky file is allowed (TOLERANCES.typed forgives the start
+#: beliefs of 4x4.95, 4x5x2.95 and TagAvoid, renormalised by the reader)
+CHECKER_WARNINGS = {
+    "bridge-repair.POMDP": {"discount"},
+    "concert.POMDP": {"discount"},
+    "mini-hall2.pomdp": {"empty-row"},
+}
+
+
+@needs_shared
+@pytest.mark.parametrize("path", CHECKED, ids=[p.name for p in CHECKED])
+def test_every_benchmark_passes_the_readers_check_and_loads_back_from_npz(path, tmp_path):
+    """Each reader applies the one checker now; no documented quirk of a benchmark trips it,
+    and a benchmark saved as ``.npz`` loads back through the checked ``.npz`` reader."""
+    reader = pomdpx.read if path.suffix == ".pomdpx" else cassandra.read
+    model, _ = quietly(reader, path)
+    found = check_model(model, TOLERANCES.typed, reachability=False, empty_rows="warning")
+    assert errors(found) == []
+    assert {d.code for d in found} == CHECKER_WARNINGS.get(path.name, set())
+    if model.num_states <= 20_000:  # RockSample_11_11's archive alone takes seconds
+        model.save(tmp_path / "m.npz")
+        assert load_npz(tmp_path / "m.npz").allclose(model)
+
+
+@needs_shared
+def test_mini_hall2_validates_with_exit_1_and_its_empty_row(capsys):
+    """The documented quirk: the reader warns about the state without transitions, validate
+    reports it as an error (exit 1), and neither is a refusal (exit 2)."""
+    path = BENCHMARK_MODELS / "mini-hall2.pomdp"
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert main(["validate", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert "no outgoing transitions" in out
