@@ -24,6 +24,7 @@ from compiler.ir import limits
 from compiler.ir.space import WILDCARD, FactoredSpace, PatternError
 from compiler.lower.op import Op
 from compiler.lower.table import SparseTable
+from compiler.yaml_lines import number_text_hint
 
 
 @dataclass
@@ -138,6 +139,9 @@ class OpCall:
                 self.fail(f"missing parameter '{name}'")
             return default
         raw = self.params[name]
+        if isinstance(raw, str | bool):  # the one number rule: "0.5" and "nan" are text
+            hint = number_text_hint(raw) if isinstance(raw, str) else None
+            self.fail(f"parameter '{name}' must be a number, not {raw!r}", hint)
         try:
             value = float(raw)
         except (TypeError, ValueError):
@@ -157,6 +161,12 @@ class OpCall:
             self.fail("give exactly one of 'value' (a number) or 'values' (an array)")
         if has_value:
             return np.full(shape, self.number("value"))
+        text = _first_text(self.params["values"])
+        if text is not None:
+            self.fail(
+                f"parameter 'values' must hold numbers, not the text {text!r}",
+                number_text_hint(text),
+            )
         try:
             array = np.asarray(self.params["values"], dtype=np.float64)
         except (TypeError, ValueError):
@@ -214,6 +224,18 @@ def op_label(op: Op, index: int) -> str:
 def op_error(op: Op, index: int, message: str, hint: str | None = None) -> ScenarioError:
     """A ScenarioError for ``op`` located at its source."""
     return ScenarioError(f"{op_label(op, index)}: {message}", op.source, hint)
+
+
+def _first_text(values: Any) -> str | None:
+    """The first string in a (nested) list of numbers, which numpy would quietly convert."""
+    if isinstance(values, str):
+        return values
+    if isinstance(values, list | tuple):
+        for item in values:
+            text = _first_text(item)
+            if text is not None:
+                return text
+    return None
 
 
 def _is_wildcard(pattern: Any) -> bool:
