@@ -467,10 +467,14 @@ def parse_yaml(
         raise ScenarioError(f"YAML syntax error: {problem}", _location(filename, mark)) from None
     except yaml.YAMLError as exc:
         raise ScenarioError(f"YAML syntax error: {exc}", Location(filename)) from None
+    except RecursionError:
+        raise _too_deep_for_python(filename) from None
     if root is None:
         raise ScenarioError("the file is empty", Location(filename, 1, 1))
     try:
         return _Converter(filename, loader, max_nodes, max_depth).convert(root)
+    except RecursionError:
+        raise _too_deep_for_python(filename) from None
     finally:
         loader.dispose()
 
@@ -479,6 +483,15 @@ def _location(filename: str, mark: Any) -> Location:
     if mark is None:
         return Location(filename)
     return Location(filename, mark.line + 1, mark.column + 1)
+
+
+def _too_deep_for_python(filename: str) -> ScenarioError:
+    """Only when the depth limit was raised past what Python's recursion limit allows."""
+    return ScenarioError(
+        "the document nests too deep for Python's recursion limit",
+        Location(filename),
+        f"lower {MAX_DEPTH_VARIABLE}; see docs/limits.md",
+    )
 
 
 def _limit_hint(variable: str) -> str:

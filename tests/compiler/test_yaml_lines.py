@@ -213,3 +213,10 @@ def test_number_text_is_refused_where_names_and_numbers_mix():
         parse_yaml('{a: {b: 1, c: "0.5"}}').check_number_text("factors")
     with pytest.raises(ScenarioError, match="1:5: error: factors is infinite$"):
         parse_yaml("{a: .inf}").check_number_text("factors")
+
+
+def test_a_depth_raised_past_python_recursion_is_still_a_located_error():
+    with pytest.raises(
+        ScenarioError, match="f.yaml: error: the document nests too deep for Python"
+    ):
+        parse_yaml("[" * 20000 + "]" * 20000, "f.yaml", max_depth=10**6)
