@@ -35,7 +35,7 @@ from typing import Any
 import jellyfish
 import numpy as np
 
-from compiler.yaml_lines import load_yaml
+from compiler.yaml_lines import accepted_range, load_yaml, number_text_hint
 
 #: Metric kinds a perception block may name in a template (``{kind: {...}}``).
 METRIC_KINDS = ("speech", "activity", "accuracy", "constant", "matrix")
@@ -226,9 +226,8 @@ def activity_metric(
             if a not in position or b not in position:
                 unknown = a if a not in position else b
                 raise MetricError(f"margin names unknown activity '{unknown}'")
-            if value < 0:
-                raise MetricError(f"margin {a} - {b} must be >= 0")
-            margin[position[a], position[b]] = margin[position[b], position[a]] = float(value)
+            number = metric_number(value, f"margin {a} - {b}", 0.0)
+            margin[position[a], position[b]] = margin[position[b], position[a]] = number
     jaccard = np.array(
         [[_jaccard(x, y) for y in sets] for x in sets],
     )
@@ -325,23 +324,72 @@ def metric_from_spec(spec: Mapping[str, Any], values: Sequence[str], base_dir: P
         raise MetricError(f"a metric must be one of {', '.join(METRIC_KINDS)}: {{kind: ...}}")
     kind, body = next(iter(spec.items()))
     if kind == "accuracy":
-        return accuracy_metric(len(values), float(body))
+        return accuracy_metric(len(values), metric_number(body, "accuracy", 0.0, 1.0))
     if kind == "matrix":
-        return np.asarray(body, dtype=np.float64)
+        return _matrix(body)
     if kind == "constant":
         return constant_metric(values, str(body))
     if kind == "speech":
         return _speech_from_spec(body, values, base_dir)
     if kind == "activity":
+        if not isinstance(body, Mapping) or "features" not in body:
+            raise MetricError("an activity metric needs {features: {activity: [feature, ...]}}")
         return activity_metric(
             body["features"],
             values,
             margins=body.get("margins") or {},
-            default_margin=float(body.get("defaultMargin", 2.0)),
-            alpha=float(body.get("alpha", 1.0)),
-            floor=float(body.get("floor", 0.01)),
+            default_margin=metric_number(body.get("defaultMargin", 2.0), "defaultMargin", 0.0),
+            alpha=metric_number(body.get("alpha", 1.0), "alpha", 0.0),
+            floor=metric_number(body.get("floor", 0.01), "floor", 0.0),
         )
     raise MetricError(f"unknown metric kind '{kind}' (expected {', '.join(METRIC_KINDS)})")
+
+
+def metric_number(
+    value: Any, what: str, low: float | None = None, high: float | None = None
+) -> float:
+    """A metric's number, by the one number rule of :meth:`compiler.yaml_lines.YamlNode.as_number`.
+
+    A number (not text such as ``"0.9"``, not a bool), finite, in ``[low, high]``.
+
+    Examples
+    --------
+    >>> metric_number(0.9, "accuracy", 0.0, 1.0)
+    0.9
+    >>> metric_number("0.9", "accuracy", 0.0, 1.0)
+    Traceback (most recent call last):
+    ...
+    compiler.upper.similarity.MetricError: accuracy must be a number, not the text '0.9' (drop the quotes: write 0.9)
+    """  # noqa: E501
+    if isinstance(value, str):
+        hint = number_text_hint(value)
+        raise MetricError(f"{what} must be a number, not the text '{value}'" + _hint(hint))
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise MetricError(f"{what} must be a number, not {value!r}")
+    number = float(value)
+    if (
+        not np.isfinite(number)
+        or (low is not None and number < low)
+        or (high is not None and number > high)
+    ):
+        raise MetricError(f"{what} must lie in {accepted_range(low, high)}, not {value!r}")
+    return number
+
+
+def _hint(hint: str | None) -> str:
+    return "" if hint is None else f" ({hint})"
+
+
+def _matrix(body: Any) -> np.ndarray:
+    """A ``matrix:`` metric: a nested list of finite non-negative numbers."""
+    rows = body if isinstance(body, list) else [body]
+    for row in rows:
+        for entry in row if isinstance(row, list) else [row]:
+            metric_number(entry, "a matrix entry", 0.0)
+    try:
+        return np.asarray(body, dtype=np.float64)
+    except ValueError:
+        raise MetricError("a matrix metric must be a list of equally long rows") from None
 
 
 def _speech_from_spec(body: Mapping[str, Any], values: Sequence[str], base_dir: Path) -> np.ndarray:
@@ -350,14 +398,14 @@ def _speech_from_spec(body: Mapping[str, Any], values: Sequence[str], base_dir: 
     if missing:
         raise MetricError(f"no utterance given for dialog value '{missing[0]}'")
     texts = [str(utterances[v]) for v in values]
-    floor = float(body.get("floor", 0.0))
+    floor = metric_number(body.get("floor", 0.0), "floor", 0.0)
     table_path = str(body.get("confusion") or "")
     if not table_path:
         return speech_metric(
             texts,
-            sharpness=float(body.get("sharpness", 4.0)),
+            sharpness=metric_number(body.get("sharpness", 4.0), "sharpness", 0.0),
             floor=floor,
-            cutoff=float(body.get("cutoff", 0.0)),
+            cutoff=metric_number(body.get("cutoff", 0.0), "cutoff", 0.0),
         )
     table = load_confusion_table(base_dir / table_path)
     aliases = {text: value for value, text in zip(values, texts, strict=True)}
