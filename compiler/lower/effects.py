@@ -25,6 +25,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from compiler.errors import did_you_mean
+from compiler.ir import limits
 from compiler.ir.space import FactoredSpace, PatternError, Variable
 from compiler.lower.op import EffectPart
 from compiler.lower.table import ragged_arange
@@ -87,6 +88,14 @@ def variable_matrix(
            [0. , 1. ]])
     """
     shape = (rows.size, cols.size)
+    limit = limits.current().max_nonzeros
+    if rows.size * cols.size > limit and not (isinstance(spec, str) and spec == "identity"):
+        # every form but 'identity' is built dense first: refuse before allocating it
+        fail(
+            f"{what}: a {rows.size:,} x {cols.size:,} matrix would be built dense; "
+            f"the limit is {limit:,} entries",
+            "raise it with --max-nonzeros N or POMDPC_MAX_NONZEROS",
+        )
     if isinstance(spec, str):
         if spec == "identity":
             if rows.size != cols.size:

@@ -30,7 +30,7 @@ from compiler.formats.cassandra.tables import coo_arrays, support_triples
 from compiler.formats.pomdpx.factors import DASH, STAR, FactorTable, expand, missing_rows
 from compiler.formats.pomdpx.xml_tree import Element
 from compiler.ir.check import TOLERANCES, off_one
-from compiler.ir.limits import LimitError, check_space_size, space_size
+from compiler.ir.limits import LimitError, check_nonzeros, check_space_size, space_size
 
 #: how NumValues names its values, by kind of variable (SARSOP's convention)
 NUMBERED_PREFIX = {"state": "s", "obs": "o", "action": "a"}
@@ -140,6 +140,14 @@ class PomdpxReader:
             raise self.error("no <StateVar> is declared", declarations)
         if self.action is None:
             raise self.error("no <ActionVar> is declared", declarations)
+        n_states = space_size(p.size for p, _ in self.state_vars)
+        try:  # T holds at least one entry per state and action: refuse before any table
+            check_nonzeros(
+                n_states * self.action.size,
+                f"{n_states:,} states x {self.action.size:,} actions: the transitions would store",
+            )
+        except LimitError as exc:
+            raise exc.located(Location(self.path, declarations.line, declarations.column)) from None
 
     def _state_var(self, element: Element) -> None:
         position = len(self.state_vars)

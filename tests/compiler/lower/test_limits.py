@@ -76,3 +76,11 @@ def test_a_10_to_the_20_state_scenario_exits_2_fast_and_small(tmp_path):
     assert "100,000,000,000,000,000,000 states" in done.stderr
     assert float(elapsed) < 5, f"took {float(elapsed):.1f} s"
     assert int(peak_kib) < 500 * 1024, f"peak {int(peak_kib) / 1024:.0f} MB"  # KiB on Linux
+
+
+def test_a_dense_variable_matrix_over_the_limit_is_refused_before_it_is_built():
+    big = FactoredSpace([Variable("x", tuple(f"v{i}" for i in range(1_500)))])
+    op = Op("product", "T", params={"factors": {"x": "uniform"}})
+    with using(Limits(max_nonzeros=1_000_000)), pytest.raises(ScenarioError) as caught:
+        apply_ops(big, [op])  # 2,250,000 dense entries
+    assert "a 1,500 x 1,500 matrix would be built dense" in caught.value.message
