@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import json
 import os
+import tokenize
 import zipfile
 import zlib
 from collections.abc import Sequence
@@ -52,9 +53,15 @@ FORMAT_VERSION = 1
 Sense = Literal["reward", "cost"]
 #: The first bytes of a zip archive (every ``.npz`` is one); ``PK\x05\x06`` starts an empty one.
 ZIP_MAGIC = (b"PK\x03\x04", b"PK\x05\x06")
-#: What a damaged ``.npz`` raises while numpy and zipfile read it (all mean "not our file").
+#: What a damaged ``.npz`` raises while numpy and zipfile read it (all mean "not our file");
+#: numpy parses each member's ``.npy`` header with :func:`ast.literal_eval`, hence the
+#: tokenizer's errors, and a damaged header may declare an absurd shape (Overflow, Memory).
 NPZ_READ_ERRORS = (
     OSError,
+    SyntaxError,
+    tokenize.TokenError,
+    OverflowError,
+    MemoryError,
     EOFError,
     ValueError,
     KeyError,

@@ -347,6 +347,11 @@ class _PolicyParser:
                 f"malformed XML: {xml.parsers.expat.errors.messages[exc.code]}",
                 Location(str(self.path), exc.lineno, exc.offset + 1),
             ) from None
+        except (LookupError, UnicodeError) as exc:  # an encoding Python does not know or decode
+            raise ModelFileError(
+                f"the XML declaration's encoding cannot be read ({exc})",
+                Location(str(self.path), 1, 1),
+            ) from None
         if self.raw.vector_length < 0:
             raise ModelFileError("no <AlphaVector> element", Location(str(self.path)))
         if len(self.raw.vectors) != self.raw.num_vectors:

@@ -123,6 +123,10 @@ remove the <!DOCTYPE>)
         else:
             message = f"malformed XML: {message}"
         raise ModelFileError(message, Location(path, exc.lineno, exc.offset + 1)) from None
+    except (LookupError, UnicodeError) as exc:  # an encoding Python does not know or decode
+        raise ModelFileError(
+            f"the XML declaration's encoding cannot be read ({exc})", Location(path, 1, 1)
+        ) from None
     return root[0]
 
 
