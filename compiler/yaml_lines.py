@@ -233,7 +233,7 @@ class YamlNode:
         if not self.is_scalar or isinstance(self.value, bool) or self.value is None:
             raise self.error(f"{what} must be a number, not {self.describe()}")
         value = self.value
-        if isinstance(value, str) and self.style is None and _reads_as_number(self.text):
+        if isinstance(value, str) and self.style is None and reads_as_number(self.text):
             value = float(self.text)  # a plain 1e-3 is a number, though YAML 1.1 reads text
         if not isinstance(value, int | float):
             hint = number_text_hint(self.text)
@@ -290,7 +290,7 @@ class YamlNode:
         compiler.errors.ScenarioError: <string>:1:8: error: factors is NaN
         """  # noqa: E501
         if self.is_scalar:
-            if isinstance(self.value, str) and _reads_as_number(self.text):
+            if isinstance(self.value, str) and reads_as_number(self.text):
                 self.as_number(what)
             elif isinstance(self.value, int | float) and not isinstance(self.value, bool):
                 self.as_number(what)
@@ -341,15 +341,21 @@ def number_text_hint(text: str) -> str | None:
     >>> number_text_hint("0.5"), number_text_hint("nan"), number_text_hint("high")
     ('drop the quotes: write 0.5', 'a number must be finite', None)
     """
-    if not _reads_as_number(text):
+    if not reads_as_number(text):
         return None
     if not math.isfinite(float(text)):
         return "a number must be finite"
     return f"drop the quotes: write {text.strip()}"
 
 
-def _reads_as_number(text: str) -> bool:
-    """True when Python's ``float()`` accepts ``text`` (``"0.5"``, ``"nan"``, ``"1e3"``)."""
+def reads_as_number(text: str) -> bool:
+    """True when Python's ``float()`` accepts ``text`` (``"0.5"``, ``"nan"``, ``"1e3"``).
+
+    Examples
+    --------
+    >>> reads_as_number("1e-3"), reads_as_number("nan"), reads_as_number("left")
+    (True, True, False)
+    """
     try:
         float(text)
     except ValueError:

@@ -21,6 +21,7 @@ compiler.errors.ScenarioError: <string>:1:1: error: unknown value 'lefft' for va
 from __future__ import annotations
 
 import dataclasses
+from typing import Any
 
 import numpy as np
 
@@ -28,7 +29,7 @@ from compiler.errors import ScenarioError
 from compiler.ir.space import SEPARATOR, WILDCARD, FactoredSpace, Pattern, PatternError
 from compiler.lower.op import PROBABILITY_PARAMS, Op, OpError, check_op
 from compiler.scenario.spaces import ScenarioSpaces
-from compiler.yaml_lines import YamlNode
+from compiler.yaml_lines import YamlNode, reads_as_number
 
 OP_KEYS = ("function", "table", "actions", "rows", "cols", "params")
 REWARD_KEYS = ("actions", "states", "value")
@@ -201,6 +202,32 @@ def check_param_numbers(function: str, table: str, params: YamlNode) -> None:
             value.check_numbers(what, *bounds)
 
 
+def _params_python(params: YamlNode) -> Any:
+    """``params`` as plain data, a plain ``1e-3`` under a number parameter as the number.
+
+    YAML 1.1 reads ``1e-3`` (no dot) as text; :meth:`YamlNode.as_number` takes it as the number
+    it reads as, so the op must receive that number too.
+    """
+    if not params.is_mapping:
+        return params.to_python()
+    return {
+        name: _numbers_python(value)
+        if name in NUMBER_PARAMS or name in MIXED_PARAMS
+        else value.to_python()
+        for name, value in params.value.items()
+    }
+
+
+def _numbers_python(node: YamlNode) -> Any:
+    if node.is_mapping:
+        return {key: _numbers_python(child) for key, child in node.value.items()}
+    if node.is_sequence:
+        return [_numbers_python(child) for child in node.value]
+    if isinstance(node.value, str) and node.style is None and reads_as_number(node.text):
+        return float(node.text)
+    return node.value
+
+
 def _optional_pattern(node: YamlNode, key: str, space: FactoredSpace) -> Pattern:
     """The pattern under ``key``, or ``"*"`` when the key is left out."""
     return parse_pattern(node[key], space, key) if key in node else WILDCARD
@@ -231,7 +258,7 @@ def parse_op(node: YamlNode, spaces: ScenarioSpaces) -> Op:
         function=node["function"].as_name("function"),
         table=node["table"].as_name("table"),
         cols=node["cols"].to_python() if "cols" in node else WILDCARD,
-        params={} if params is None else params.to_python(),
+        params={} if params is None else _params_python(params),
         source=node.location,
         origin={},
     )
