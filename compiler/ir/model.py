@@ -47,6 +47,7 @@ import scipy.sparse as sp
 
 from compiler.atomic import atomic_path
 from compiler.errors import Location, ModelFileError
+from compiler.ir.limits import LimitError
 from compiler.ir.space import FactoredSpace
 
 FORMAT_VERSION = 1
@@ -380,6 +381,8 @@ class Model:
         header, data = read_npz(path, "pomdpc-model")
         try:
             return cls._from_arrays(header, data, Path(path).stem)
+        except LimitError as exc:  # a space over max_states: not damaged, too large
+            raise exc.located(Location(str(path))) from None
         except (KeyError, ValueError, TypeError, IndexError) as exc:
             problem = f"no array or field {exc}" if isinstance(exc, KeyError) else str(exc)
             raise ModelFileError(
@@ -389,8 +392,8 @@ class Model:
     @classmethod
     def _from_arrays(cls, header: dict[str, Any], data: dict[str, Any], stem: str) -> Model:
         states = FactoredSpace.from_json(header["states"])
-        actions = FactoredSpace.from_json(header["actions"])
-        observations = FactoredSpace.from_json(header["observations"])
+        actions = FactoredSpace.from_json(header["actions"], "action")
+        observations = FactoredSpace.from_json(header["observations"], "observation")
         n_s, n_o = states.size, observations.size
 
         def csr(kind: str, a: int, cols: int) -> sp.csr_matrix:

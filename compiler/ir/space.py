@@ -339,10 +339,11 @@ class FactoredSpace:
         ]
 
     @classmethod
-    def from_json(cls, data: list[dict[str, Any]]) -> FactoredSpace:
-        """Inverse of :meth:`to_json`."""
+    def from_json(cls, data: list[dict[str, Any]], kind: str = "state") -> FactoredSpace:
+        """Inverse of :meth:`to_json`; ``kind`` as in the constructor (for the size limit)."""
         return cls(
-            Variable(d["name"], tuple(d["values"]), bool(d.get("observed", False))) for d in data
+            (Variable(d["name"], tuple(d["values"]), bool(d.get("observed", False))) for d in data),
+            kind,
         )
 
 
