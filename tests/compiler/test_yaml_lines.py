@@ -1,7 +1,6 @@
 """The line-aware YAML layer: locations, raw names, refused constructs, and agreement with
 ``yaml.safe_load`` on any plain data (hypothesis)."""
 
-import resource
 import subprocess
 import sys
 import time
@@ -152,28 +151,38 @@ def test_aliases_cannot_nest_past_the_depth_limit_or_into_themselves():
 
 
 CLI = "import sys; from compiler.cli import main; sys.exit(main(sys.argv[1:]))"
+#: Runs the CLI as its only child and prints the child's peak RSS (KiB) after it ends, so the
+#: measure is not mixed with other children of the test process.
+MEASURED = (
+    "import resource, subprocess, sys\n"
+    f"done = subprocess.run([sys.executable, '-c', {CLI!r}, *sys.argv[1:]])\n"
+    "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
+    "sys.exit(done.returncode)\n"
+)
 
 
-def test_an_alias_bomb_compile_ends_fast_and_small(tmp_path):
-    """The CLI refuses the bomb within 5 s and 500 MB (peak RSS of the child process)."""
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [(BILLION_LAUGHS, "more than 100000 YAML nodes"), ("[" * 20000, "nest more than 100 deep")],
+    ids=["alias_bomb", "deep_nesting"],
+)
+def test_a_loading_bomb_compile_ends_fast_and_small(tmp_path, text, message):
+    """The CLI refuses it within 5 s and 500 MB (peak RSS of the child process)."""
     bomb = tmp_path / "bomb.yaml"
-    bomb.write_text(BILLION_LAUGHS)
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    bomb.write_text(text)
     start = time.monotonic()
     done = subprocess.run(
-        [sys.executable, "-c", CLI, "compile", str(bomb), "-o", str(tmp_path / "o.npz")],
+        [sys.executable, "-c", MEASURED, "compile", str(bomb), "-o", str(tmp_path / "o.npz")],
         capture_output=True,
         text=True,
         timeout=60,
         cwd=PROJECT,
     )
     elapsed = time.monotonic() - start
-    peak_kib = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     assert done.returncode == 2, done.stderr
-    assert "more than 100000 YAML nodes" in done.stderr and "Traceback" not in done.stderr
+    assert message in done.stderr and "Traceback" not in done.stderr
     assert elapsed < 5.0
-    # ru_maxrss is the largest child so far: a bigger earlier child would only make this stricter
-    assert max(peak_kib, before) < 500 * 1024
+    assert int(done.stdout.split()[-1]) < 500 * 1024  # peak KiB of the CLI process
 
 
 # -- the one rule for numbers ----------------------------------------------------------------------
