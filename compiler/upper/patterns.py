@@ -22,7 +22,7 @@ from typing import Any
 from compiler.errors import did_you_mean
 from compiler.ir.space import WILDCARD, FactoredSpace, Pattern, PatternError
 from compiler.upper.knowledge import instance_values
-from compiler.upper.rules import Rule, block_error, rule_error
+from compiler.upper.rules import Rule, block_error, condition_role, rule_error
 from ontology import ResolvedInstance
 
 
@@ -104,17 +104,19 @@ def restrict_rows(
         if not isinstance(pattern, Mapping):
             raise rule_error(rule, role, f"{role} must be a mapping {{variable: value}}")
         for name, value in pattern.items():
+            at = role if role != "the block's rows" else "block"
             try:
                 variable = states.variable(str(name))
+            except PatternError as exc:
+                where = condition_role(str(name), at_key=True) if role == "condition" else at
+                message = f"rule {rule.text}: {exc.message} ({role})"
+                raise rule_error(rule, where, message, exc.hint or None) from None
+            try:
                 chosen = set(variable.select(value).tolist())
             except PatternError as exc:
-                hint = exc.hint or None
-                raise rule_error(
-                    rule,
-                    role if role != "the block's rows" else "block",
-                    f"rule {rule.text}: {exc.message} ({role})",
-                    hint,
-                ) from None
+                where = condition_role(str(name)) if role == "condition" else at
+                message = f"rule {rule.text}: {exc.message} ({role})"
+                raise rule_error(rule, where, message, exc.hint or None) from None
             allowed[name] = allowed.get(name, chosen) & chosen
             if not allowed[name]:
                 raise rule_error(

@@ -151,6 +151,9 @@ def _rule(index: int, node: YamlNode) -> Rule:
     for role, child in entries.items():
         where[role] = child.location
         if role == "condition":
+            for variable, key_location, value_node in child.entries() if child.is_mapping else ():
+                where[condition_role(variable, at_key=True)] = key_location
+                where[condition_role(variable)] = value_node.location
             value = child.to_python()
             if value != WILDCARD:
                 if not isinstance(value, dict):
@@ -184,9 +187,27 @@ def _show(value: Any) -> str:
     return str(value)
 
 
+def condition_role(variable: str, *, at_key: bool = False) -> str:
+    """The ``argument_locations`` key of one variable of a rule's condition (or of its name).
+
+    Errors about one variable of a condition are located at its token, not the condition.
+
+    Examples
+    --------
+    >>> condition_role("dialog"), condition_role("dialog", at_key=True)
+    ('condition.dialog', 'condition.dialog (name)')
+    """
+    return f"condition.{variable}" + (" (name)" if at_key else "")
+
+
 def rule_error(rule: Rule, role: str, message: str, hint: str | None = None) -> ScenarioError:
-    """A ScenarioError located at one argument of a rule."""
-    return ScenarioError(message, rule.argument_locations.get(role, rule.location), hint)
+    """A ScenarioError located at one argument of a rule (``condition.VARIABLE``: at that token).
+
+    A role the rule did not record falls back to its argument (``condition``), then the rule.
+    """
+    where = rule.argument_locations
+    location = where.get(role) or where.get(role.split(".", 1)[0]) or rule.location
+    return ScenarioError(message, location, hint)
 
 
 def rule_position(role: str) -> int:
