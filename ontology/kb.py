@@ -194,7 +194,7 @@ class KnowledgeBase:
                     location,
                     did_you_mean(key, declared),
                 )
-            check_value(declared[key].type, value, key, location)
+            check_value(declared[key].type, value, key, inst.value_locations.get(key, location))
 
     # -- classes ----------------------------------------------------------------------
     def ancestors(self, cls: str) -> tuple[str, ...]:

@@ -111,6 +111,8 @@ class InstanceSpec:
     source: str = ""
     location: Location | None = field(default=None, compare=False)
     parameter_locations: Mapping[str, Location] = field(default_factory=dict, compare=False)
+    #: Where each parameter's value was written (errors about the value point there).
+    value_locations: Mapping[str, Location] = field(default_factory=dict, compare=False)
 
 
 def _text(node: YamlNode | None, what: str) -> str:
@@ -358,6 +360,7 @@ def instances_from_node(root: YamlNode) -> list[InstanceSpec]:
         params_node = node.get("parameters")
         parameters: dict[str, Any] = {}
         locations: dict[str, Location] = {}
+        value_locations: dict[str, Location] = {}
         if params_node is not None:
             if not params_node.is_mapping:
                 raise OntologyError(
@@ -366,6 +369,7 @@ def instances_from_node(root: YamlNode) -> list[InstanceSpec]:
             for key, key_loc, value in params_node.entries():
                 parameters[key] = _scalar_text(value)
                 locations[key] = key_loc
+                value_locations[key] = value.location
         instances.append(
             InstanceSpec(
                 name=name,
@@ -376,6 +380,7 @@ def instances_from_node(root: YamlNode) -> list[InstanceSpec]:
                 source=_text(node.get("source"), "source"),
                 location=key_location,
                 parameter_locations=locations,
+                value_locations=value_locations,
             )
         )
     return instances
