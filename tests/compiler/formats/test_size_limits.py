@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import warnings
+
 import pytest
 
-from compiler.errors import PomdpcError
+from compiler.errors import PomdpcError, PomdpcWarning
+from compiler.formats.cassandra.file import read as read_pomdp
 from compiler.formats.cassandra.parser import CassandraParser
 from compiler.formats.pomdpx.file import read as read_pomdpx
 from compiler.ir.limits import Limits, using
-from tests.conftest import BENCHMARK_MODELS
+from tests.conftest import BENCHMARK_MODELS, needs_shared
 
 DECLARED = (
     "discount: 0.95\nvalues: reward\nstates: {n}\nactions: a\nobservations: 2\nstart: uniform\n"
@@ -61,11 +64,12 @@ def test_pomdpx_state_variables_are_counted_at_the_one_that_passes_the_limit(tmp
     assert "1,000 states (3 variables); the limit is 999" in caught.value.message
 
 
-@pytest.mark.skipif(not BENCHMARK_MODELS.exists(), reason="no shared benchmarks")
+@needs_shared
 def test_every_benchmark_fits_the_default_limits():
-    from compiler.formats.cassandra.file import read as read_pomdp  # noqa: PLC0415
-
     for path in sorted(BENCHMARK_MODELS.glob("*.[pP][oO][mM][dD][pP]")):
         if path.stat().st_size > 5_000_000:
             continue  # the big RockSamples are loaded by test_benchmarks.py (slow tests)
-        assert read_pomdp(path).num_states <= 1_000_000
+        with warnings.catch_warnings():
+            # Their documented quirks warn; pomdpx/test_benchmarks.py checks those warnings.
+            warnings.simplefilter("ignore", PomdpcWarning)
+            assert read_pomdp(path).num_states <= 1_000_000
