@@ -89,8 +89,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     int
         0 on success, the command's own code (``validate``: 1 for a model with errors),
         2 for a user error (printed as ``FILE:LINE:COL: error: ...``), 130 on Ctrl-C, 143 on
-        SIGTERM, 141
-        when the reader of the output went away.
+        SIGTERM, 141 when the reader of the output went away.
 
     Examples
     --------
