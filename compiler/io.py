@@ -16,7 +16,6 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
-from compiler import pipeline
 from compiler.errors import Location, ModelFileError, did_you_mean
 from compiler.formats import drn, pddl, prism
 from compiler.formats.cassandra import file as cassandra
@@ -29,13 +28,32 @@ Reader = Callable[[Path], Model]
 #: Writers may return what they wrote (the RDDL and PDDL ones do); callers ignore it.
 Writer = Callable[[Model, Path], object]
 
+
+def compile_scenario_file(path: Path) -> Model:
+    """Compile a scenario ``.yaml`` (:func:`compiler.pipeline.compile_file`).
+
+    Parameters
+    ----------
+    path : Path
+
+    Returns
+    -------
+    Model
+    """
+    # Imported here, not at the top: the pipeline brings the scenario, upper and lower tiers
+    # and the ontology (~0.15 s), which only a .yaml needs; `pomdpc info m.pomdp` skips them.
+    from compiler.pipeline import compile_file
+
+    return compile_file(path)
+
+
 #: extension -> the function reading a Model from such a file
 READERS: dict[str, Reader] = {
     ".npz": load_npz,  # Model.load, then the checker (exact for our own files)
     ".pomdp": cassandra.read,
     ".pomdpx": pomdpx.read,
-    ".yaml": pipeline.compile_file,
-    ".yml": pipeline.compile_file,
+    ".yaml": compile_scenario_file,
+    ".yml": compile_scenario_file,
 }
 
 #: format name -> (the function writing a model to a path, file suffix)
