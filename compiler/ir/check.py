@@ -26,8 +26,6 @@ typed     1e-5     Foreign hand-typed files whose numbers are printed with few d
                    the exporters' preflight (a model read from such a file may be exported).
 ========  =======  ===========================================================================
 
-:data:`DEFAULT_ATOL` and :data:`CASSANDRA_ATOL` are the names the two had before the table.
-
 Checks
 ------
 Errors: a row ``T[a][s, :]`` or ``O[a][s', :]`` not summing to 1 (:func:`off_one`; an empty row
@@ -94,10 +92,6 @@ class Tolerances:
 
 #: The one table of tolerances on "sums to 1".
 TOLERANCES = Tolerances()
-#: Former name of ``TOLERANCES.exact`` (the default of every check).
-DEFAULT_ATOL = TOLERANCES.exact
-#: Former name of ``TOLERANCES.typed``.
-CASSANDRA_ATOL = TOLERANCES.typed
 #: At most this many rows (states, entries) are reported per check; the rest are counted.
 MAX_REPORTS = 10
 #: How the row of each table is named: T rows are from-states, O rows end states.
@@ -242,7 +236,7 @@ class Diagnostic:
 
 def check_model(
     model: Model,
-    atol: float = DEFAULT_ATOL,
+    atol: float = TOLERANCES.exact,
     *,
     reachability: bool = True,
     max_reports: int = MAX_REPORTS,
@@ -310,7 +304,7 @@ def check_rows(
     table: str,
     action: int,
     matrix: sp.csr_matrix,
-    atol: float = DEFAULT_ATOL,
+    atol: float = TOLERANCES.exact,
     max_reports: int = MAX_REPORTS,
     empty_rows: Severity = "error",
 ) -> list[Diagnostic]:
@@ -421,7 +415,7 @@ def _check_rewards(model: Model, max_reports: int) -> list[Diagnostic]:
     return out + _truncated(len(bad), max_reports, "non-finite rewards")
 
 
-def check_belief(model: Model, atol: float = DEFAULT_ATOL) -> list[Diagnostic]:
+def check_belief(model: Model, atol: float = TOLERANCES.exact) -> list[Diagnostic]:
     """The error of a ``b0`` that is not a distribution (non-finite, negative, sum off 1).
 
     Parameters
@@ -751,7 +745,7 @@ sums to 1.1, not 1
     return model
 
 
-def validate_model(model: Model, atol: float = DEFAULT_ATOL, **options) -> list[Diagnostic]:  # noqa: ANN003
+def validate_model(model: Model, atol: float = TOLERANCES.exact, **options) -> list[Diagnostic]:  # noqa: ANN003
     """Raise on the first error of :func:`check_model`; return the warnings otherwise.
 
     Parameters

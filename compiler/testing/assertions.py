@@ -34,7 +34,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from compiler.ir.check import DEFAULT_ATOL, Diagnostic, check_model, errors, format_diagnostics
+from compiler.ir.check import TOLERANCES, Diagnostic, check_model, errors, format_diagnostics
 from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, PatternError
 from compiler.lower.build import format_trace, trace_entry
@@ -51,7 +51,7 @@ ENTRY_FORMS = {
 }
 
 
-def assert_valid(model: Model, atol: float = DEFAULT_ATOL) -> None:
+def assert_valid(model: Model, atol: float = TOLERANCES.exact) -> None:
     """Fail unless :func:`compiler.ir.check.check_model` finds no error.
 
     Parameters
@@ -76,7 +76,7 @@ def assert_valid(model: Model, atol: float = DEFAULT_ATOL) -> None:
     _fail_on(errors(explain_rows(model, check_model(model, atol))), model)
 
 
-def assert_stochastic(model: Model, atol: float = DEFAULT_ATOL) -> None:
+def assert_stochastic(model: Model, atol: float = TOLERANCES.exact) -> None:
     """Fail unless every row of every ``T[a]`` and ``O[a]`` is a probability distribution.
 
     Parameters
@@ -141,7 +141,7 @@ def entry_value(model: Model, table: str, *names: str | int) -> float:
 
 
 def assert_entry(
-    model: Model, table: str, *entry: Any, atol: float = DEFAULT_ATOL, rtol: float = 0.0
+    model: Model, table: str, *entry: Any, atol: float = TOLERANCES.exact, rtol: float = 0.0
 ) -> None:
     """Fail unless one named entry of T, O or R has the expected value.
 

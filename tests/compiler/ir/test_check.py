@@ -6,7 +6,7 @@ import scipy.sparse as sp
 
 from compiler.errors import Location, ValidationError
 from compiler.ir.check import (
-    CASSANDRA_ATOL,
+    TOLERANCES,
     check_model,
     format_diagnostics,
     raise_on_errors,
@@ -77,7 +77,7 @@ def test_rewards_belief_and_discount():
 def test_tolerance_is_a_parameter():
     T = [np.eye(3), np.array([[0.0, 1.000004, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])]
     assert messages(model(T=T), "error")
-    assert not messages(model(T=T), "error", atol=CASSANDRA_ATOL)
+    assert not messages(model(T=T), "error", atol=TOLERANCES.typed)
 
 
 def test_unreachable_states_and_never_emitted_observations_are_warnings():

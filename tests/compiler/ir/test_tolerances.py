@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from compiler.ir import check
-from compiler.ir.check import CASSANDRA_ATOL, DEFAULT_ATOL, TOLERANCES, off_one
+from compiler.ir.check import TOLERANCES, off_one
 
 ROOT = Path(__file__).resolve().parents[3]
 CHECKER = ROOT / "compiler" / "ir" / "check.py"
@@ -48,7 +48,6 @@ def sums_to_one_tests(tree: ast.AST) -> list[int]:
 
 def test_the_table_names_two_tolerances_and_is_frozen():
     assert dataclasses.asdict(TOLERANCES) == {"exact": 1e-9, "typed": 1e-5}
-    assert (DEFAULT_ATOL, CASSANDRA_ATOL) == (TOLERANCES.exact, TOLERANCES.typed)
     with pytest.raises(dataclasses.FrozenInstanceError):
         TOLERANCES.exact = 1e-3  # type: ignore[misc]
     for name in ("exact", "typed"):
