@@ -29,9 +29,13 @@ def _number(text: str, expected: str) -> float:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be {expected}, not {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be {expected}, not {text!r}")
+    _refuse_unless(math.isfinite(value), text, expected)
     return value
+
+
+def _refuse_unless(ok: bool, text: str, expected: str) -> None:
+    if not ok:
+        raise argparse.ArgumentTypeError(f"must be {expected}, not {text!r}")
 
 
 def _whole(text: str, expected: str) -> int:
@@ -61,8 +65,7 @@ def seconds(text: str) -> float:
     """
     expected = "a finite number of seconds > 0"
     value = _number(text, expected)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"must be {expected}, not {text!r}")
+    _refuse_unless(value > 0, text, expected)
     return value
 
 
@@ -86,8 +89,7 @@ def gap(text: str) -> float:
     """
     expected = "a finite number >= 0"
     value = _number(text, expected)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be {expected}, not {text!r}")
+    _refuse_unless(value >= 0, text, expected)
     return value + 0.0  # -0.0 is 0
 
 
@@ -113,8 +115,7 @@ def seed(text: str) -> int:
     """
     expected = f"a whole number from 0 to {SEED_LIMIT - 1}"
     value = _whole(text, expected)
-    if not 0 <= value < SEED_LIMIT:
-        raise argparse.ArgumentTypeError(f"must be {expected}, not {text!r}")
+    _refuse_unless(0 <= value < SEED_LIMIT, text, expected)
     return value
 
 
@@ -144,8 +145,7 @@ def count(minimum: int) -> Callable[[str], int]:
 
     def whole_number(text: str) -> int:
         value = _whole(text, expected)
-        if value < minimum:
-            raise argparse.ArgumentTypeError(f"must be {expected}, not {text!r}")
+        _refuse_unless(value >= minimum, text, expected)
         return value
 
     whole_number.__name__ = f"count_at_least_{minimum}"
