@@ -104,6 +104,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _stopped("interrupted", EXIT_INTERRUPTED, own_process=argv is None)
     except interrupts.Terminated:
         return _stopped("terminated", EXIT_TERMINATED, own_process=argv is None)
+    except Exception as error:
+        stop = interrupts.interruption(error)
+        if stop is None:
+            raise
+        if isinstance(stop, KeyboardInterrupt):
+            return _stopped("interrupted", EXIT_INTERRUPTED, own_process=argv is None)
+        return _stopped("terminated", EXIT_TERMINATED, own_process=argv is None)
     finally:
         # A caller of main() in its own process (the console script, ``python -m compiler``)
         # keeps the handlers until the interpreter exits; an in-process caller gets its own back.

@@ -42,6 +42,44 @@ def _on_terminate(signum: int, frame: FrameType | None) -> None:
     raise Terminated(signum)
 
 
+def interruption(error: BaseException) -> BaseException | None:
+    """The ``KeyboardInterrupt`` or :class:`Terminated` that ``error`` was raised while handling.
+
+    Clean-up code may raise its own error while an interrupt unwinds through it (zipfile,
+    closing the archive numpy.savez was writing, raises ``ValueError``); the interrupt is
+    still why the command stops, so the CLI reports it, not a traceback.
+
+    Parameters
+    ----------
+    error : BaseException
+        What reached the CLI.
+
+    Returns
+    -------
+    BaseException or None
+        The interrupt in ``error``'s chain of contexts, or None.
+
+    Examples
+    --------
+    >>> try:
+    ...     try:
+    ...         raise Terminated(15)
+    ...     finally:
+    ...         raise ValueError("can't close the ZIP file")
+    ... except ValueError as error:
+    ...     type(interruption(error)).__name__
+    'Terminated'
+    """
+    seen: set[int] = set()
+    current: BaseException | None = error
+    while current is not None and id(current) not in seen:
+        if isinstance(current, (KeyboardInterrupt, Terminated)):
+            return current
+        seen.add(id(current))
+        current = current.__context__
+    return None
+
+
 def install() -> dict[int, object]:
     """Handle SIGINT and SIGTERM as the module docstring says.
 
