@@ -1,0 +1,1 @@
+"""The robust command language of seed 003 (section 6)."""
