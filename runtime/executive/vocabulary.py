@@ -1,0 +1,347 @@
+"""THE table of names that conditions, arguments and statements of skeleton plans may use.
+
+Each :class:`Function` has a name, an arity, a one-line doc and a kind:
+
+* ``world``: a question to the world model as seen at that point of the plan (section 5:
+  ``LOCATION``, ``WEIGHT``, ``HEAVY``, ``SAFE_TRAJEC``, ...). A fact the model does not have
+  (a location ``unknown``) raises :class:`MissingFact`, which the planner turns into
+  plan-time execution of a surveillance plan (4.5.1);
+* ``sensor``: a reading of the robot now (:class:`~runtime.executive.robot.Readings`:
+  ``HAND``, ``HOLDING``, ``SEES``, ...) or of the running primitive (``ELAPSED``, ``STALLED``);
+* ``vector``: arithmetic helpers (``ABOVE``, ``DIST``, ``X``, ...);
+* ``change``: world-model changes, allowed only in ``changes:`` lists and in THEN / IF-FAIL
+  statements (``SETLOC``, ``SETHELD``, ``CLEARHELD``, ``DROPPED``); they return the facts to
+  set, which the caller writes into a hypothetical layer (planning) or the actual model.
+
+A function of no argument may be written without parentheses (``HOLDING``, ``HAND``).
+
+Examples
+--------
+>>> FUNCTIONS["HEAVY"].arity, FUNCTIONS["HEAVY"].kind
+(1, 'world')
+>>> sorted(n for n, f in FUNCTIONS.items() if f.kind == "change")
+['CLEARHELD', 'DROPPED', 'SETHELD', 'SETLOC']
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Protocol
+
+from runtime.executive.expressions import Value
+from runtime.executive.robot import PROXIMITY_SENSORS, Readings, Vector
+from runtime.executive.tokens import ExpressionError
+
+__all__ = [
+    "FUNCTIONS",
+    "HAND",
+    "HELD",
+    "HOLDING_FORCE",
+    "LIFT_LIMIT",
+    "LOCATION",
+    "STALL_DISTANCE",
+    "STALL_WINDOW",
+    "Fact",
+    "Function",
+    "MissingFact",
+    "Situation",
+    "WorldView",
+    "holding",
+]
+
+#: Heavier objects (kg) are pushed, not lifted (HEAVY).
+LIFT_LIMIT = 1.5
+#: HOLDING needs at least this inward jaw force (N).
+HOLDING_FORCE = 1.0
+#: STALLED: the hand moved less than this (m) over the last STALL_WINDOW seconds.
+STALL_DISTANCE = 0.001
+STALL_WINDOW = 0.25
+
+#: How facts are spelt for the world model: (subject, attribute).
+LOCATION = "location"
+HAND, HELD = "hand", "holding"
+Fact = tuple[str, str]
+
+
+class MissingFact(Exception):
+    """A world-model function needed a fact the model does not have.
+
+    Parameters
+    ----------
+    function : str
+        The vocabulary function that asked (``"LOCATION"``).
+    args : tuple
+        Its argument values (``("Rock #12",)``).
+    fact : (subject, attribute)
+        The fact that is unknown.
+    """
+
+    def __init__(self, function: str, args: tuple, fact: Fact):
+        self.function, self.args, self.fact = function, args, fact
+        super().__init__(f"the {fact[1]} of {fact[0]} is unknown")
+
+
+class WorldView(Protocol):
+    """The world-model queries the vocabulary asks (runtime.world.WorldModel's, or a view)."""
+
+    def location(self, obj: str) -> Vector | None: ...
+    def weight(self, obj: str) -> float: ...
+    def length(self, obj: str) -> float: ...
+    def width(self, obj: str) -> float: ...
+    def depth(self, obj: str) -> float: ...
+    def orientation(self, obj: str) -> tuple[float, str]: ...
+    def held(self) -> str | None: ...
+    def surface_top(self, surface: str) -> float: ...
+    def free_spot(self, surface: str, obj: str) -> Vector | None: ...
+    def safe_trajec(
+        self, l1: Vector, l2: Vector, carrying: str | None = None
+    ) -> list[Vector] | None: ...
+    def arm_reach(self, loc: Vector) -> bool: ...
+    def is_obj_at(self, loc: Vector) -> bool: ...
+    def which_obj(self, loc: Vector) -> str | None: ...
+    def surfaces(self) -> list[str]: ...
+    def surface_box(self, surface: str) -> object: ...
+
+
+@dataclass
+class Situation:
+    """What functions are evaluated against: a node's parameters, a world view, the robot.
+
+    Implements the :class:`~runtime.executive.expressions.Scope` protocol.
+
+    Attributes
+    ----------
+    params : Mapping
+        The node's parameters (``OBJ``, ``TARGET``, ...).
+    world : WorldView
+        The world model as seen at this point of the plan.
+    readings : Readings or None
+        The robot's sensors now (None: a sensor function is an error).
+    elapsed : float
+        Seconds since the running primitive started (0 outside a TOTE loop).
+    stalled : bool
+        The position monitor's verdict for the running primitive.
+    """
+
+    params: Mapping[str, Value]
+    world: WorldView | None
+    readings: Readings | None
+    elapsed: float = 0.0
+    stalled: bool = False
+
+    def name(self, name: str) -> Value:
+        if name in self.params:
+            return self.params[name]
+        return self.call(name, ())
+
+    def call(self, name: str, args: Sequence[Value]) -> Value:
+        function = FUNCTIONS.get(name)
+        if function is None or function.kind == "change":
+            raise ExpressionError(f"unknown function '{name}'")
+        if len(args) != function.arity:
+            raise ExpressionError(f"{name} takes {function.arity} arguments, not {len(args)}")
+        return function.impl(self, tuple(args))
+
+    def changes(self, name: str, args: Sequence[Value]) -> list[tuple[Fact, Value]]:
+        """The facts a change function sets, as ``((subject, attribute), value)`` pairs."""
+        function = FUNCTIONS[name]
+        return function.impl(self, tuple(args))
+
+    # -- what the functions need ----------------------------------------------------------
+    def model(self) -> WorldView:
+        if self.world is None:
+            raise ExpressionError("no world model here")
+        return self.world
+
+    def sensors(self) -> Readings:
+        if self.readings is None:
+            raise ExpressionError("no sensor readings here")
+        return self.readings
+
+
+@dataclass(frozen=True)
+class Function:
+    """One name of the vocabulary."""
+
+    name: str
+    arity: int
+    kind: str
+    doc: str
+    impl: Callable[[Situation, tuple], object]
+
+
+def _text(value: Value, what: str) -> str:
+    if not isinstance(value, str):
+        raise ExpressionError(f"{what} must be a name, not {value!r}")
+    return value
+
+
+def _vector(value: Value, what: str) -> Vector:
+    if not (isinstance(value, tuple) and len(value) == 3 and all(_number(v) for v in value)):
+        raise ExpressionError(f"{what} must be a vector [x, y, z], not {value!r}")
+    return (float(value[0]), float(value[1]), float(value[2]))
+
+
+def _number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _location(s: Situation, args: tuple) -> Vector:
+    obj = _text(args[0], "LOCATION's object")
+    where = s.model().location(obj)
+    if where is None:
+        raise MissingFact("LOCATION", args, (obj, LOCATION))
+    return tuple(float(v) for v in where)
+
+
+def _trajectory(s: Situation, args: tuple) -> tuple:
+    a, b = _vector(args[0], "SAFE_TRAJEC's start"), _vector(args[1], "SAFE_TRAJEC's end")
+    carrying = None if args[2] in (None, "") else _text(args[2], "SAFE_TRAJEC's object")
+    path = s.model().safe_trajec(a, b, carrying)
+    if path is None:
+        raise ExpressionError(f"no safe trajectory from {_show(a)} to {_show(b)}")
+    return tuple(tuple(float(v) for v in point) for point in path)
+
+
+def _show(v: Vector) -> str:
+    return "[" + ", ".join(f"{x:.3f}" for x in v) + "]"
+
+
+def holding(readings: Readings) -> bool:
+    """HOLDING: the ``between`` sensor sees something within the jaw gap and the jaws press.
+
+    >>> r = Readings(0.0, (0, 0, 0), 0.0, (), (), {"between": 0.03}, 0.05, 4.0,
+    ...              (0.0, 0.0, 0.0), 0.5)
+    >>> holding(r)
+    True
+    """
+    return readings.sees("between", readings.jaw_gap + 1e-9) and readings.jaw_force > HOLDING_FORCE
+
+
+def _dropped(s: Situation, args: tuple) -> list[tuple[Fact, Value]]:
+    """The object lies on the surface under the hand (the highest top below it)."""
+    obj = _text(args[0], "DROPPED's object")
+    hand = s.sensors().hand
+    world = s.model()
+    tops = [world.surface_top(name) for name in world.surfaces() if _under(world, name, hand)]
+    top = max((t for t in tops if t <= hand[2] + 1e-6), default=min(tops, default=hand[2]))
+    centre = (hand[0], hand[1], top + world.depth(obj) / 2.0)
+    return [((obj, LOCATION), centre), ((HAND, HELD), None)]
+
+
+def _under(world: WorldView, surface: str, point: Vector) -> bool:
+    box = world.surface_box(surface)
+    centre, size = box.center, box.size  # type: ignore[attr-defined]
+    return all(abs(point[i] - centre[i]) <= size[i] / 2.0 for i in (0, 1))
+
+
+def _sensor(f: Callable[[Readings], Value]) -> Callable[[Situation, tuple], Value]:
+    return lambda s, args: f(s.sensors())
+
+
+_TABLE: list[Function] = [
+    # world model (section 5), as seen at this point of the plan
+    Function("LOCATION", 1, "world", "centre of the object's box (unknown: a missing fact)",
+             _location),
+    Function("KNOWN", 1, "world", "whether the object's location is known",
+             lambda s, a: s.model().location(_text(a[0], "KNOWN's object")) is not None),
+    Function("WEIGHT", 1, "world", "the object's weight, kg",
+             lambda s, a: float(s.model().weight(_text(a[0], "WEIGHT's object")))),
+    Function("HEAVY", 1, "world", f"weight above the lift limit ({LIFT_LIMIT} kg): push it",
+             lambda s, a: s.model().weight(_text(a[0], "HEAVY's object")) > LIFT_LIMIT),
+    Function("LENGTH", 1, "world", "longest side of the object's box, m",
+             lambda s, a: float(s.model().length(_text(a[0], "LENGTH's object")))),
+    Function("WIDTH", 1, "world", "middle side of the object's box, m",
+             lambda s, a: float(s.model().width(_text(a[0], "WIDTH's object")))),
+    Function("DEPTH", 1, "world", "shortest side of the object's box, m",
+             lambda s, a: float(s.model().depth(_text(a[0], "DEPTH's object")))),
+    Function("YAW", 1, "world", "orientation of the object's length axis about z, rad",
+             lambda s, a: float(s.model().orientation(_text(a[0], "YAW's object"))[0])),
+    Function("STANDING", 1, "world", "whether the object stands (length vertical)",
+             lambda s, a: s.model().orientation(_text(a[0], "STANDING's object"))[1]
+             == "standing"),
+    Function("HELD", 0, "world", "the object the model believes is in the hand, or NONE",
+             lambda s, a: s.model().held()),
+    Function("SURFACE_TOP", 1, "world", "height of a surface's top, m",
+             lambda s, a: float(s.model().surface_top(_text(a[0], "SURFACE_TOP's surface")))),
+    Function("FREE_SPOT", 2, "world", "centre of a free place for the object on a surface, or NONE",
+             lambda s, a: _maybe_vector(s.model().free_spot(_text(a[0], "surface"),
+                                                            _text(a[1], "object")))),
+    Function("ROOM", 2, "world", "whether the object fits somewhere on the surface",
+             lambda s, a: s.model().free_spot(_text(a[0], "surface"), _text(a[1], "object"))
+             is not None),
+    Function("SAFE_TRAJEC", 3, "world", "waypoints from a to b above all objects (o carried)",
+             _trajectory),
+    Function("ARM_REACH", 1, "world", "whether the arm can reach the point",
+             lambda s, a: bool(s.model().arm_reach(_vector(a[0], "ARM_REACH's point")))),
+    Function("IS_OBJ_AT", 1, "world", "whether some object occupies the point",
+             lambda s, a: bool(s.model().is_obj_at(_vector(a[0], "IS_OBJ_AT's point")))),
+    Function("WHICH_OBJ", 1, "world", "the object at the point, or NONE",
+             lambda s, a: s.model().which_obj(_vector(a[0], "WHICH_OBJ's point"))),
+    # sensors (section 1.1) and the running primitive
+    Function("HAND", 0, "sensor", "global position of the grasp point, m",
+             _sensor(lambda r: tuple(float(v) for v in r.hand))),
+    Function("HAND_YAW", 0, "sensor", "the hand's twist about z, rad", _sensor(lambda r: r.yaw)),
+    Function("GAP", 0, "sensor", "distance between the fingers, m",
+             _sensor(lambda r: r.jaw_gap)),
+    Function("JAW_FORCE", 0, "sensor", "inward force of the jaws on something, N",
+             _sensor(lambda r: r.jaw_force)),
+    Function("WRIST_FORCE", 0, "sensor", "magnitude of the force at the wrist, N",
+             _sensor(lambda r: math.hypot(*r.wrist_force))),
+    Function("EXTENSION", 0, "sensor", "distance from the shoulder to the hand, m",
+             _sensor(lambda r: r.extension)),
+    Function("SEES", 2, "sensor", f"whether a proximity sensor {PROXIMITY_SENSORS} sees "
+             "something closer than `within` m",
+             lambda s, a: s.sensors().sees(_sensor_name(a[0]), float(a[1]))),
+    Function("HOLDING", 0, "sensor", "something between the jaws and jaw force > "
+             f"{HOLDING_FORCE} N", _sensor(holding)),
+    Function("AT", 2, "sensor", "whether the hand is within tol m of the point",
+             lambda s, a: _distance(s.sensors().hand, _vector(a[0], "AT's point")) <= float(a[1])),
+    Function("ELAPSED", 0, "sensor", "seconds since this primitive started",
+             lambda s, a: s.elapsed),
+    Function("STALLED", 0, "sensor", f"commanded motion moved < {STALL_DISTANCE} m in "
+             f"{STALL_WINDOW} s (the position monitor)", lambda s, a: s.stalled),
+    # vectors
+    Function("ABOVE", 2, "vector", "the point h m above p: p + [0, 0, h]",
+             lambda s, a: _add(_vector(a[0], "ABOVE's point"), (0.0, 0.0, float(a[1])))),
+    Function("DIST", 2, "vector", "distance between two points, m",
+             lambda s, a: _distance(_vector(a[0], "DIST's a"), _vector(a[1], "DIST's b"))),
+    Function("X", 1, "vector", "x of a point", lambda s, a: _vector(a[0], "X's point")[0]),
+    Function("Y", 1, "vector", "y of a point", lambda s, a: _vector(a[0], "Y's point")[1]),
+    Function("Z", 1, "vector", "z of a point", lambda s, a: _vector(a[0], "Z's point")[2]),
+    Function("POINT", 3, "vector", "the vector [x, y, z] of three numbers",
+             lambda s, a: tuple(float(v) for v in a)),
+    # world-model changes (statements and changes: lists only)
+    Function("SETLOC", 2, "change", "the object's location becomes p",
+             lambda s, a: [((_text(a[0], "SETLOC's object"), LOCATION),
+                            _vector(a[1], "SETLOC's point"))]),
+    Function("SETHELD", 1, "change", "the object is in the hand",
+             lambda s, a: [((HAND, HELD), _text(a[0], "SETHELD's object"))]),
+    Function("CLEARHELD", 0, "change", "nothing is in the hand",
+             lambda s, a: [((HAND, HELD), None)]),
+    Function("DROPPED", 1, "change", "the object fell: on the surface under the hand, not held",
+             _dropped),
+]  # fmt: skip
+
+#: The vocabulary, by name.
+FUNCTIONS: Mapping[str, Function] = {f.name: f for f in _TABLE}
+
+
+def _maybe_vector(value: object) -> Value:
+    return None if value is None else tuple(float(v) for v in value)  # type: ignore[union-attr]
+
+
+def _sensor_name(value: Value) -> str:
+    if value not in PROXIMITY_SENSORS:
+        raise ExpressionError(f"unknown proximity sensor {value!r}; one of {PROXIMITY_SENSORS}")
+    return str(value)
+
+
+def _distance(a: Sequence[float], b: Sequence[float]) -> float:
+    return math.dist(a, b)
+
+
+def _add(a: Vector, b: Vector) -> Vector:
+    return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
