@@ -109,6 +109,47 @@ class Footprint:
         return True
 
 
+def overlaps_many(
+    xs: np.ndarray, ys: np.ndarray, half_u: float, half_v: float, yaw: float, other: Footprint
+) -> np.ndarray:
+    """For rectangles of one shape and yaw centred at many points: which overlap ``other``.
+
+    The vectorised separating-axis test of :meth:`Footprint.overlaps`.
+
+    Parameters
+    ----------
+    xs, ys : numpy.ndarray
+        The centres.
+    half_u, half_v, yaw : float
+        The rectangles' half sides and rotation.
+    other : Footprint
+
+    Returns
+    -------
+    numpy.ndarray of bool
+
+    Examples
+    --------
+    >>> b = Footprint(0.0, 0.0, 0.05, 0.05, 0.0)
+    >>> overlaps_many(np.array([0.05, 0.2]), np.array([0.0, 0.0]), 0.05, 0.05, 0.3, b).tolist()
+    [True, False]
+    """
+    dx, dy = xs - other.x, ys - other.y
+    axes_a = _axes(yaw)
+    axes_b = _axes(other.yaw)
+    result = np.ones(np.shape(xs), dtype=bool)
+    for n in (*axes_a, *axes_b):
+        radius_a = half_u * abs(axes_a[0] @ n) + half_v * abs(axes_a[1] @ n)
+        radius_b = other.half_u * abs(axes_b[0] @ n) + other.half_v * abs(axes_b[1] @ n)
+        result &= np.abs(dx * n[0] + dy * n[1]) < radius_a + radius_b - TOUCH
+    return result
+
+
+def _axes(yaw: float) -> tuple[np.ndarray, np.ndarray]:
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([c, s]), np.array([-s, c])
+
+
 def box_halves(size: tuple[float, float, float], pose: str) -> tuple[float, float, float]:
     """Half sides of an object's box: along its footprint's two axes and vertically.
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from compiler.errors import PomdpcError
 from runtime.world.geometry import Footprint, Vector, footprint, height
 
 #: The kinds of furniture a world may have (each is a box whose top objects rest on).
@@ -25,6 +26,10 @@ BALANCES = ("even", "uneven")
 TEXTURES = ("smooth", "rough", "irregular")
 PLIABILITIES = ("hard", "firm", "soft")
 ELASTICITIES = ("elastic", "plastic")
+
+
+class WorldError(PomdpcError, ValueError):
+    """A question or change the world model cannot answer or make (an unknown object name)."""
 
 
 @dataclass(frozen=True)
