@@ -59,8 +59,9 @@ RELATED_COLORS = {
     frozenset(("red", "purple")): 0.3,
     frozenset(("blue", "purple")): 0.3,
 }
-#: The degree of a colour word for an object whose colour is not known.
-UNKNOWN_COLOR = 0.5
+#: The degree of what cannot be told: a colour word for an object of unknown colour, a
+#: spatial relation of an object whose location is unknown.
+UNKNOWN = 0.5
 
 #: Classes that are partly alike: "the block" is a little true of a rock.
 RELATED_CLASSES = {
@@ -187,7 +188,7 @@ def mu_color(word: str, color: str | None) -> float:
     (1.0, 0.3, 0.0)
     """
     if color is None:
-        return UNKNOWN_COLOR
+        return UNKNOWN
     if color == word:
         return 1.0
     return RELATED_COLORS.get(frozenset((word, color)), 0.0)
