@@ -160,7 +160,7 @@ def _shown(node: YamlNode) -> str:
 def _choice(node: YamlNode, choices: tuple[str, ...], what: str) -> str:
     value = node.as_name(what)
     if value not in choices:
-        raise node.error(f"unknown {what} '{value}'", did_you_mean(value, choices))
+        raise node.error(f"{what} cannot be '{value}'", did_you_mean(value, choices))
     return value
 
 
@@ -202,7 +202,7 @@ def _surfaces(node: YamlNode, workspace: WorkspaceSpec) -> dict[str, SurfaceSpec
         _check_name(name, key_location, "surface")
         what = f"surface '{name}'"
         entry.check_keys(SURFACE_KEYS, what, required=("kind", "center", "size"))
-        kind = _choice(entry["kind"], SURFACE_KINDS, f"kind of {what}")
+        kind = _choice(entry["kind"], SURFACE_KINDS, f"the kind of {what}")
         center = _vector(entry["center"], 3, f"the center of {what}")
         size = _vector(entry["size"], 3, f"the size of {what}")
         _positive_sizes(entry["size"], size, what)
@@ -301,7 +301,7 @@ def _object(
     on = entry["on"].as_name(f"the surface {what} is on")
     if on not in surfaces:
         raise entry["on"].error(f"unknown surface '{on}' for {what}", did_you_mean(on, surfaces))
-    pose = _choice(entry["pose"], POSES, f"pose of {what}") if "pose" in entry else "lying"
+    pose = _choice(entry["pose"], POSES, f"the pose of {what}") if "pose" in entry else "lying"
     yaw = entry["yaw"].as_number(f"the yaw of {what}") if "yaw" in entry else 0.0
     height = size[0] if pose == "standing" else size[2]
     z = surfaces[on].top + height / 2
@@ -316,15 +316,20 @@ def _object(
                 "the simulation still has to put it somewhere",
             )
         place = true_node
-        true_location: Vector | None = (*_vector(true_node, 2, f"true_at of {what}"), z)
+        true_location: Vector | None = (
+            *_vector(true_node, 2, f"the true position (true_at) of {what}"),
+            z,
+        )
     else:
         if "true_at" in entry:
             raise entry["true_at"].error(
                 f"true_at of {what} is only for 'at: unknown'", "remove it, or write at: unknown"
             )
         if not at.is_sequence:
-            raise at.error(f"at of {what} must be [x, y] or unknown, not {at.describe()}")
-        location = (*_vector(at, 2, f"at of {what}"), z)
+            raise at.error(
+                f"the position (at) of {what} must be [x, y] or unknown, not {at.describe()}"
+            )
+        location = (*_vector(at, 2, f"the position (at) of {what}"), z)
         true_location = location
     weight = 0.1
     if "weight" in entry:
@@ -354,7 +359,7 @@ def _object(
 def _feature(entry: YamlNode, key: str, choices: tuple[str, ...], what: str, default: str) -> str:
     if key not in entry:
         return default
-    return _choice(entry[key], choices, f"{key} of {what}")
+    return _choice(entry[key], choices, f"the {key} of {what}")
 
 
 def _object_fits(
