@@ -11,9 +11,10 @@ The degree to which a thing is what a noun group describes is the fuzzy AND (min
   much as that thing is a bar (Zadeh's sup-min composition).
 
 The referent is the thing of the highest degree when that degree is at least :data:`FLOOR`
-and exceeds every other thing's by :data:`MARGIN`. When several things come within the
-margin the answer is a :class:`~runtime.language.structure.Clarify` naming them with the
-features that tell them apart; when no thing reaches the floor, a :class:`CommandError` at
+and exceeds every other thing's by :data:`MARGIN`. When other things come within the margin
+of the best (whatever their degree) the answer is a
+:class:`~runtime.language.structure.Clarify` naming them all with the features that tell
+them apart; when no thing reaches the floor, a :class:`CommandError` at
 the noun group's column lists what is there.
 
 Examples
@@ -184,7 +185,7 @@ class Resolver:
         second = ranked[1][1] if len(ranked) > 1 else 0.0
         if best - second >= MARGIN:
             return ranked[0][0].name
-        close = [t for t, d in ranked if d >= FLOOR and d > best - MARGIN]
+        close = [t for t, d in ranked if d > best - MARGIN and d > 0.0]
         return self.question(group, close)
 
     def _nothing(self, group: NounGroup, pool: Sequence[Thing]) -> CommandError:
