@@ -35,6 +35,12 @@ MAY_IMPORT_ONLY: dict[str, tuple[str, ...]] = {
     "compiler.ir": SHARED_FLOOR,
     "compiler.formats": ("compiler.ir", *SHARED_FLOOR),
     "ontology": ("compiler.ir", *SHARED_FLOOR, "compiler.yaml_lines"),
+    # The executive layer of seed 003 reads none of the compiler's tiers: its own files are
+    # worlds, skeleton plans and commands, read with the shared YAML floor.
+    "runtime.world": (*SHARED_FLOOR, "compiler.yaml_lines"),
+    "runtime.language": ("runtime.world", *SHARED_FLOOR, "compiler.yaml_lines"),
+    "runtime.executive": ("runtime.world", *SHARED_FLOOR, "compiler.yaml_lines"),
+    "runtime.sim": ("runtime.world", "runtime.executive.robot", *SHARED_FLOOR),
 }
 
 #: What the solvers and the formats must never see: the tiers above the IR and the top floor.
@@ -71,6 +77,8 @@ MUST_NOT_LOAD: dict[str, tuple[str, ...]] = {
         "ontology",
         "compiler.cli",
     ),
+    "runtime.executive": ("compiler.ir", "compiler.scenario", "solver", "runtime.sim"),
+    "runtime.language": ("compiler.ir", "compiler.scenario", "solver", "runtime.sim"),
     "compiler.ir": (
         "compiler.scenario",
         "compiler.upper",
