@@ -27,6 +27,8 @@ True
 from __future__ import annotations
 
 import math
+import os
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -34,6 +36,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
+from compiler.errors import PomdpcError
 from runtime.executive.robot import Vector
 from runtime.sim.quiet import quiet
 from runtime.world import ObjectSpec, SurfaceSpec, WorldDescription
@@ -75,6 +78,11 @@ ROBOT_GROUP = 0x40
 FRICTION = 1.0
 SPINNING_FRICTION = 0.002
 LEG_SIDE = 0.02
+#: Where knock_held_object drops the object: this far sideways from the hand (metres), from
+#: this high above the surface there, trying this many random directions for a free spot.
+DROP_REACH = (0.03, 0.08)
+DROP_HEIGHT = 0.02
+DROP_TRIES = 24
 
 _COLORS = {
     "grey": (0.5, 0.5, 0.5, 1.0),
@@ -109,6 +117,17 @@ class Snapshot:
     steps: int
 
 
+def _check_display() -> None:
+    """Refuse ``gui`` without a display: pybullet's GUI would end the process (exit 1)."""
+    if sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):
+        raise PomdpcError(
+            "--gui needs a display, and DISPLAY is not set",
+            hint="run without --gui, or under xvfb-run",
+        )
+
+
 def _covers(spec: SurfaceSpec, x: float, y: float) -> bool:
     """Whether point (x, y) lies over a surface's top face."""
     return (
@@ -126,6 +145,11 @@ class Scene:
     gui : bool
         Open pybullet's window (``p.GUI``) instead of running headless (``p.DIRECT``).
 
+    Raises
+    ------
+    PomdpcError
+        When ``gui`` is asked for on Linux without a display.
+
     Attributes
     ----------
     client : int
@@ -137,6 +161,8 @@ class Scene:
     """
 
     def __init__(self, description: WorldDescription, gui: bool = False):
+        if gui:
+            _check_display()
         self.description = description
         with quiet():
             self.client = p.connect(p.GUI if gui else p.DIRECT)
@@ -306,6 +332,10 @@ class Scene:
         self.steps = snapshot.steps
         self._send_targets()
 
+    def forget(self, snapshot: Snapshot) -> None:
+        """Free a :meth:`save`-d moment no longer needed (restoring it afterwards fails)."""
+        p.removeState(snapshot.state, physicsClientId=self.client)
+
     def close(self) -> None:
         """Disconnect the physics client."""
         if p.isConnected(physicsClientId=self.client):
@@ -397,16 +427,25 @@ class Scene:
         half_height = box_halves(spec.size, spec.pose)[2]
         _, yaw = self.truth(obj)
         hand = self.grasp_point()
-        spot = None
-        for _ in range(24):
+        beneath = self.surface_below(hand[0], hand[1], hand[2])
+        # The first free spot over the surface beneath the hand; failing that, the first free
+        # spot anywhere; failing that, the last one tried.
+        fallback = None
+        for _ in range(DROP_TRIES):
             angle = rng.uniform(0.0, 2 * math.pi)
-            reach = rng.uniform(0.03, 0.08)
+            reach = rng.uniform(*DROP_REACH)
             x, y = hand[0] + reach * math.cos(angle), hand[1] + reach * math.sin(angle)
-            z = self.surface_below(x, y, hand[2]) + half_height + 0.02
-            spot = (x, y, z)
+            below = self.surface_below(x, y, hand[2])
+            spot = (x, y, below + half_height + DROP_HEIGHT)
             self._place(body, spot, yaw)
-            if not self._overlaps(body):
+            if self._overlaps(body):
+                continue
+            if below == beneath:
+                fallback = None
                 break
+            fallback = fallback or spot
+        if fallback is not None:
+            self._place(body, fallback, yaw)
         return obj
 
     def _place(self, body: int, position: Vector, yaw: float) -> None:

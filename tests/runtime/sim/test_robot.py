@@ -7,6 +7,7 @@ restore, and located errors for bad primitives."""
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ import pytest
 
 pybullet = pytest.importorskip("pybullet")
 
+from compiler.errors import PomdpcError  # noqa: E402
 from runtime.executive.robot import Primitive  # noqa: E402
 from runtime.sim.robot import FINGER_THICKNESS, PAD_INSET, PALM_OFFSET, SimRobot  # noqa: E402
 from runtime.sim.scene import FINGER_JOINTS, GRASP_LINK, Scene  # noqa: E402
@@ -259,3 +261,26 @@ def test_move_link_turns_one_joint(sim):
     after = robot.readings().joints
     assert after[0] - before[0] == pytest.approx(0.25, abs=0.01)
     assert after[1:] == pytest.approx(before[1:], abs=0.01)
+
+
+def test_knock_over_the_shelf_lands_on_the_board(sim):
+    scene, robot = sim
+    grasp(scene, robot, "Rock #7")
+    over = (0.35, -0.55, 0.88)
+    run(robot, "MOVE_TO", near(over), target=over, speed=0.3)
+    assert scene.knock_held_object(np.random.default_rng(3)) == "Rock #7"
+    for _ in range(120):
+        robot.act(Primitive("WAIT"))
+    (x, y, z), _ = scene.truth("Rock #7")
+    shelf = scene.description.surfaces["shelf"]
+    assert z == pytest.approx(shelf.top + 0.035 / 2, abs=0.002)
+    assert 0.03 - 0.005 <= math.dist((x, y), over[:2]) <= 0.08 + 0.005
+
+
+def test_gui_without_a_display_is_a_clear_error(monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    if not sys.platform.startswith("linux"):
+        pytest.skip("the display check is for Linux")
+    with pytest.raises(PomdpcError, match="--gui needs a display"):
+        Scene(load_world(WORLD), gui=True)
