@@ -20,7 +20,7 @@ Examples
 >>> FUNCTIONS["HEAVY"].arity, FUNCTIONS["HEAVY"].kind
 (1, 'world')
 >>> sorted(n for n, f in FUNCTIONS.items() if f.kind == "change")
-['CLEARHELD', 'DROPPED', 'SETHELD', 'SETLOC']
+['CLEARHELD', 'DROPPED', 'FOUND', 'SETHELD', 'SETLOC']
 """
 
 from __future__ import annotations
@@ -96,13 +96,14 @@ class WorldView(Protocol):
     def surface_top(self, surface: str) -> float: ...
     def free_spot(self, surface: str, obj: str) -> Vector | None: ...
     def safe_trajec(
-        self, l1: Vector, l2: Vector, carrying: str | None = None
+        self, l1: Vector, l2: Vector, carrying: str | None = None, *, ignore: Sequence[str] = ()
     ) -> list[Vector] | None: ...
     def arm_reach(self, loc: Vector) -> bool: ...
     def is_obj_at(self, loc: Vector) -> bool: ...
     def which_obj(self, loc: Vector) -> str | None: ...
     def surfaces(self) -> list[str]: ...
     def surface_box(self, surface: str) -> object: ...
+    def on(self, obj: str) -> str | None: ...
 
 
 @dataclass
@@ -123,6 +124,8 @@ class Situation:
         Seconds since the running primitive started (0 outside a TOTE loop).
     stalled : bool
         The position monitor's verdict for the running primitive.
+    target : Vector or None
+        Where the running MOVE_TO ends (the last waypoint of a path), for ARRIVED.
     """
 
     params: Mapping[str, Value]
@@ -130,6 +133,7 @@ class Situation:
     readings: Readings | None
     elapsed: float = 0.0
     stalled: bool = False
+    target: Vector | None = None
 
     def name(self, name: str) -> Value:
         if name in self.params:
@@ -196,10 +200,13 @@ def _location(s: Situation, args: tuple) -> Vector:
     return tuple(float(v) for v in where)
 
 
-def _trajectory(s: Situation, args: tuple) -> tuple:
+def _trajectory(s: Situation, args: tuple, approach: bool = False) -> tuple:
     a, b = _vector(args[0], "SAFE_TRAJEC's start"), _vector(args[1], "SAFE_TRAJEC's end")
-    carrying = None if args[2] in (None, "") else _text(args[2], "SAFE_TRAJEC's object")
-    path = s.model().safe_trajec(a, b, carrying)
+    obj = None if args[2] in (None, "") else _text(args[2], "SAFE_TRAJEC's object")
+    if approach:
+        path = s.model().safe_trajec(a, b, None, ignore=() if obj is None else (obj,))
+    else:
+        path = s.model().safe_trajec(a, b, obj)
     if path is None:
         raise ExpressionError(f"no safe trajectory from {_show(a)} to {_show(b)}")
     return tuple(tuple(float(v) for v in point) for point in path)
@@ -221,14 +228,19 @@ def holding(readings: Readings) -> bool:
 
 
 def _dropped(s: Situation, args: tuple) -> list[tuple[Fact, Value]]:
-    """The object lies on the surface under the hand (the highest top below it)."""
-    obj = _text(args[0], "DROPPED's object")
+    """The object fell: it lies on the surface under the hand, and nothing is held."""
+    return [*_found(s, args), ((HAND, HELD), None)]
+
+
+def _found(s: Situation, args: tuple) -> list[tuple[Fact, Value]]:
+    """The object lies under the hand, on the highest surface top below the hand."""
+    obj = _text(args[0], "the object")
     hand = s.sensors().hand
     world = s.model()
     tops = [world.surface_top(name) for name in world.surfaces() if _under(world, name, hand)]
     top = max((t for t in tops if t <= hand[2] + 1e-6), default=min(tops, default=hand[2]))
     centre = (hand[0], hand[1], top + world.depth(obj) / 2.0)
-    return [((obj, LOCATION), centre), ((HAND, HELD), None)]
+    return [((obj, LOCATION), centre)]
 
 
 def _under(world: WorldView, surface: str, point: Vector) -> bool:
@@ -262,6 +274,10 @@ _TABLE: list[Function] = [
     Function("STANDING", 1, "world", "whether the object stands (length vertical)",
              lambda s, a: s.model().orientation(_text(a[0], "STANDING's object"))[1]
              == "standing"),
+    Function("ON", 1, "world", "the surface the object rests on, or NONE while held",
+             lambda s, a: s.model().on(_text(a[0], "ON's object"))),
+    Function("SURFACE_CENTER", 1, "world", "centre of a surface's top face",
+             lambda s, a: _top_centre(s.model(), _text(a[0], "SURFACE_CENTER's surface"))),
     Function("HELD", 0, "world", "the object the model believes is in the hand, or NONE",
              lambda s, a: s.model().held()),
     Function("SURFACE_TOP", 1, "world", "height of a surface's top, m",
@@ -274,6 +290,8 @@ _TABLE: list[Function] = [
              is not None),
     Function("SAFE_TRAJEC", 3, "world", "waypoints from a to b above all objects (o carried)",
              _trajectory),
+    Function("SAFE_APPROACH", 3, "world", "waypoints from a down to b at object o (o no obstacle)",
+             lambda s, a: _trajectory(s, a, approach=True)),
     Function("ARM_REACH", 1, "world", "whether the arm can reach the point",
              lambda s, a: bool(s.model().arm_reach(_vector(a[0], "ARM_REACH's point")))),
     Function("IS_OBJ_AT", 1, "world", "whether some object occupies the point",
@@ -299,6 +317,9 @@ _TABLE: list[Function] = [
              f"{HOLDING_FORCE} N", _sensor(holding)),
     Function("AT", 2, "sensor", "whether the hand is within tol m of the point",
              lambda s, a: _distance(s.sensors().hand, _vector(a[0], "AT's point")) <= float(a[1])),
+    Function("ARRIVED", 1, "sensor", "whether the hand is within tol m of the end of this MOVE_TO",
+             lambda s, a: s.target is not None
+             and _distance(s.sensors().hand, s.target) <= float(a[0])),
     Function("ELAPSED", 0, "sensor", "seconds since this primitive started",
              lambda s, a: s.elapsed),
     Function("STALLED", 0, "sensor", f"commanded motion moved < {STALL_DISTANCE} m in "
@@ -311,6 +332,11 @@ _TABLE: list[Function] = [
     Function("X", 1, "vector", "x of a point", lambda s, a: _vector(a[0], "X's point")[0]),
     Function("Y", 1, "vector", "y of a point", lambda s, a: _vector(a[0], "Y's point")[1]),
     Function("Z", 1, "vector", "z of a point", lambda s, a: _vector(a[0], "Z's point")[2]),
+    Function("SCAN_PATH", 4, "vector", "a raster of lines `step` apart over the square of "
+             "half side `half` around c, at height h above c", lambda s, a: _scan(*a)),
+    Function("ABS", 1, "vector", "absolute value of a number", lambda s, a: abs(_float(a[0]))),
+    Function("UNIT", 1, "vector", "the vector scaled to length 1",
+             lambda s, a: _unit(_vector(a[0], "UNIT's vector"))),
     Function("POINT", 3, "vector", "the vector [x, y, z] of three numbers",
              lambda s, a: tuple(float(v) for v in a)),
     # world-model changes (statements and changes: lists only)
@@ -323,10 +349,49 @@ _TABLE: list[Function] = [
              lambda s, a: [((HAND, HELD), None)]),
     Function("DROPPED", 1, "change", "the object fell: on the surface under the hand, not held",
              _dropped),
+    Function("FOUND", 1, "change", "the object was sensed under the hand, on the surface below",
+             _found),
 ]  # fmt: skip
 
 #: The vocabulary, by name.
 FUNCTIONS: Mapping[str, Function] = {f.name: f for f in _TABLE}
+
+
+def _top_centre(world: WorldView, surface: str) -> Vector:
+    box = world.surface_box(surface)
+    return (box.center[0], box.center[1], world.surface_top(surface))  # type: ignore[attr-defined]
+
+
+def _scan(centre: Value, half: Value, height: Value, step: Value) -> tuple:
+    """A boustrophedon over a square: lines along x, ``step`` apart in y.
+
+    >>> _scan((0.0, 0.0, 1.0), 0.1, 0.1, 0.1)[:3]
+    ((-0.1, -0.1, 1.1), (0.1, -0.1, 1.1), (0.1, 0.0, 1.1))
+    """
+    c = _vector(centre, "SCAN_PATH's centre")
+    h, up, dy = float(half), float(height), float(step)  # type: ignore[arg-type]
+    if dy <= 0 or h < 0:
+        raise ExpressionError("SCAN_PATH needs a positive step and half side")
+    lines = int(round(2 * h / dy)) + 1
+    path = []
+    for k in range(lines):
+        y = c[1] - h + k * dy
+        xs = (c[0] - h, c[0] + h) if k % 2 == 0 else (c[0] + h, c[0] - h)
+        path.extend((round(x, 9), round(y, 9), round(c[2] + up, 9)) for x in xs)
+    return tuple(path)
+
+
+def _float(value: Value) -> float:
+    if not _number(value):
+        raise ExpressionError(f"expected a number, not {value!r}")
+    return float(value)  # type: ignore[arg-type]
+
+
+def _unit(v: Vector) -> Vector:
+    norm = math.hypot(*v)
+    if norm < 1e-12:
+        raise ExpressionError("UNIT of a zero vector")
+    return (v[0] / norm, v[1] / norm, v[2] / norm)
 
 
 def _maybe_vector(value: object) -> Value:
