@@ -214,7 +214,7 @@ class Executive:
                     values = tuple(a.evaluate(situation) for a in wanted.args)
                 except (ExpressionError, MissingFact):
                     continue
-                if wanted.function != missing.function or values != tuple(missing.args):
+                if wanted.function != missing.function or values != tuple(missing.arguments):
                     continue
                 key = (missing.function, values)
                 if key in self.surveyed:

@@ -72,14 +72,14 @@ class MissingFact(Exception):
     ----------
     function : str
         The vocabulary function that asked (``"LOCATION"``).
-    args : tuple
-        Its argument values (``("Rock #12",)``).
+    arguments : tuple
+        Its argument values (``("Rock #12",)``; ``args`` is the exception's own).
     fact : (subject, attribute)
         The fact that is unknown.
     """
 
     def __init__(self, function: str, args: tuple, fact: Fact):
-        self.function, self.args, self.fact = function, args, fact
+        self.function, self.arguments, self.fact = function, args, fact
         super().__init__(f"the {fact[1]} of {fact[0]} is unknown")
 
 

@@ -12,7 +12,7 @@ Example
 >>> robot = FakeRobot.from_world(small_world())
 >>> robot.act(Primitive("MOVE_TO", {"target": (0.3, 0.0, 1.0), "speed": 0.2}))
 >>> round(robot.readings().hand[2], 3)
-0.89
+0.91
 """
 
 from __future__ import annotations
@@ -41,15 +41,19 @@ surfaces:
   shelf: {kind: shelf, center: [0.35, -0.55, 0.72], size: [0.30, 0.20, 0.02]}
 objects:
   "Rock #12": {class: rock, size: [0.06, 0.05, 0.045], on: table, at: AT12, yaw: 0.4,
-               weight: 0.25}
+               weight: 0.25TRUE}
   "heavy block": {class: block, size: [0.10, 0.08, 0.06], on: table, at: [0.35, 0.30],
                   weight: 3.0}
 """
 
 
-def small_world(rock_at: str = "[0.55, 0.12]") -> WorldDescription:
-    """The tests' world: a table, a shelf, Rock #12 (at ``rock_at``, maybe ``unknown``), a block."""
-    return parse_world(parse_yaml(WORLD.replace("AT12", rock_at), "test-world.yaml"))
+def small_world(rock_at: str = "[0.55, 0.12]", true_at: str = "") -> WorldDescription:
+    """The tests' world: a table, a shelf, Rock #12 (at ``rock_at``, maybe ``unknown`` with
+    its ``true_at``), a heavy block."""
+    text = WORLD.replace("AT12", rock_at).replace(
+        "TRUE", f", true_at: {true_at}" if true_at else ""
+    )
+    return parse_world(parse_yaml(text, "test-world.yaml"))
 
 
 @dataclass
@@ -96,12 +100,11 @@ class FakeRobot:
         self.log: list[Primitive] = []
 
     @classmethod
-    def from_world(cls, world: WorldDescription, truth: dict[str, Vector] | None = None,
-                   **kwargs: object) -> FakeRobot:  # fmt: skip
-        """Boxes and surfaces from a world description; ``truth`` for unknown locations."""
+    def from_world(cls, world: WorldDescription, **kwargs: object) -> FakeRobot:
+        """Boxes and surfaces from a world description (true places of unknown locations)."""
         boxes = []
         for name, spec in world.objects.items():
-            center = (truth or {}).get(name, spec.location)
+            center = spec.location or spec.true_location
             assert center is not None, f"give the true place of {name}"
             boxes.append(Box(name, tuple(center), tuple(spec.size), spec.yaw, spec.weight))
         tops = [(s.center, s.size) for s in world.surfaces.values()]
