@@ -34,7 +34,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from compiler.errors import Location, PomdpcError, did_you_mean
+from compiler.errors import Location, PomdpcError, ScenarioError, did_you_mean
 from compiler.yaml_lines import YamlNode, load_yaml, parse_yaml
 from runtime.executive.expressions import Call, Expr, Name, parse
 from runtime.executive.robot import PRIMITIVES
@@ -73,7 +73,7 @@ PLAN_KEYS = (
 EDIT_OPERATIONS = ("delete", "insert", "interchange", "copy-features")
 
 
-class PlanError(PomdpcError, ValueError):
+class PlanError(ScenarioError):
     """A mistake in a skeleton plan file."""
 
 
@@ -206,6 +206,15 @@ def _yaml(read) -> YamlNode:  # type: ignore[no-untyped-def]
 
 
 def _build(documents: list[YamlNode]) -> PlanLibrary:
+    try:
+        return _read(documents)
+    except ScenarioError as exc:  # a YamlNode check (keys, kinds): the same error, as a PlanError
+        if isinstance(exc, PlanError):
+            raise
+        raise PlanError(exc.message, exc.location, exc.hint) from None
+
+
+def _read(documents: list[YamlNode]) -> PlanLibrary:
     reader = _Reader()
     for root in documents:
         root.check_keys(["plans"], "a plan file", required=["plans"])

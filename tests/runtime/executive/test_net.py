@@ -7,6 +7,8 @@ import pytest
 from runtime.executive import ProceduralNet, parse_plans
 from runtime.executive.net import NetError
 from runtime.executive.planner import Planner
+from runtime.world import WorldModel
+from tests.runtime.executive.fake_robot import small_world
 
 APPENDIX = """
 plans:
@@ -154,9 +156,6 @@ plans:
 
 
 def test_forward_planning_names_the_son_only_when_it_is_expanded():
-    from tests.runtime.executive.fake_robot import small_world
-    from runtime.world import WorldModel
-
     for obj, decided, sons in (("Rock #12", "TRANSFER", ["PICKUP"]), ("heavy block", "PUSH", [])):
         planner = Planner(parse_plans(FORWARD), WorldModel(small_world()))
         net = planner.command("MOVE_OBJ", {"OBJ": obj})
