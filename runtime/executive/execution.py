@@ -173,6 +173,12 @@ class Executive:
         return Report(self.status, self.shared.steps, self.shared.replans, self.failure,
                       self.question, tuple(self.shared.trace))  # fmt: skip
 
+    def render(self) -> str:
+        """The procedural net level by level with each node's goal, then the time chain."""
+        if self.net is None:
+            return "(no task)"
+        return self.net.render(self._goal)
+
     # -- planning -------------------------------------------------------------------------
     def _plan_level(self) -> None:
         assert self.net is not None

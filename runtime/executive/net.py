@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import itertools
 from collections import deque
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 
 __all__ = ["Alternative", "NetError", "Node", "ProceduralNet"]
@@ -295,6 +295,36 @@ class ProceduralNet:
                 for son in (*node.sons, *(s for a in node.alternatives for s in a.sons))
             ]
         return levels
+
+    def render(self, describe: Callable[[Node], str] | None = None) -> str:
+        """The net level by level, then the time chain (``pomdpc do`` prints this).
+
+        Parameters
+        ----------
+        describe : callable, optional
+            A node's text after its label (its goal); nothing by default.
+
+        Examples
+        --------
+        >>> net = ProceduralNet("A"); _ = net.expand_top(["B", "C"])
+        >>> print(net.render())
+        level 0: 1 A
+        level 1: 2 B, 3 C
+        time chain: START -> 2 B -> 3 C -> END
+        """
+        lines = []
+        for depth, level in enumerate(self.levels()):
+            items = []
+            for node in level:
+                text = node.label
+                if describe is not None:
+                    text += f" [{describe(node)}]"
+                if node.alternative is not None:
+                    text += f" (alternative {node.alternative.index + 1} of {node.father.id})"
+                items.append(text)
+            lines.append(f"level {depth}: " + ", ".join(items))
+        lines.append("time chain: " + self.chain_text())
+        return "\n".join(lines)
 
     # -- backward planning (3.5) ----------------------------------------------------------
     def segment(self, node: Node) -> tuple[Node, Node] | None:

@@ -37,7 +37,7 @@ Examples
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from compiler.errors import did_you_mean
@@ -219,6 +219,8 @@ class Planner:
             step.goal = "(to be decided)"
             return
         step.goal = render(step.plan.phrase(), node.params)
+        if not step.plan.features and not step.plan.changes:
+            return
         situation = Situation(node.params, self.view_before(node), readings)
         try:
             node.features.update({k: e.evaluate(situation) for k, e in step.plan.features.items()})
@@ -260,7 +262,7 @@ class Planner:
         """The world model seen through the layers of the nodes finishing before ``node``."""
         if self.world is None:
             return None
-        return self.world.view(list(layers_before(node)))
+        return self.world.view(layers_before(node))
 
     # -- backward planning (3.5) ----------------------------------------------------------
     def _targets(self, node: Node, edit: Edit) -> list[Node]:
@@ -303,25 +305,25 @@ class Planner:
             net.copy_features(targets[0], targets[1])
 
 
-def layers_before(node: Node) -> Iterator[Layer]:
+def layers_before(node: Node) -> list[Layer]:
     """The open layers of the sub-trees that finish before ``node`` starts, in time order."""
     path = [node, *node.ancestors()][::-1]
+    layers: list[Layer] = []
     for father, child in zip(path, path[1:], strict=False):
         brothers = child.alternative.sons if child.alternative is not None else father.sons
         for brother in brothers[: brothers.index(child)]:
-            yield from _post_order(brother)
+            _post_order(brother, layers)
+    return layers
 
 
-def _post_order(node: Node) -> Iterator[Layer]:
+def _post_order(node: Node, into: list[Layer]) -> None:
+    """Append the open layers of ``node``'s sub-tree, sons before fathers."""
     for son in node.sons:
-        yield from _post_order(son)
+        _post_order(son, into)
     step = node.spec
-    if (
-        isinstance(step, Step)
-        and step.layer is not None
-        and not getattr(step.layer, "closed", False)
-    ):
-        yield step.layer
+    layer = step.layer if isinstance(step, Step) else None
+    if layer is not None and not getattr(layer, "closed", False):
+        into.append(layer)
 
 
 def nearest(node: Node, name: str) -> Node | None:

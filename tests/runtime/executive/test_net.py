@@ -8,6 +8,7 @@ from runtime.executive import ProceduralNet, parse_plans
 from runtime.executive.net import NetError
 from runtime.executive.planner import Planner
 from runtime.world import WorldModel
+from tests.runtime.executive import net_sizes
 from tests.runtime.executive.fake_robot import small_world
 
 APPENDIX = """
@@ -166,3 +167,18 @@ def test_forward_planning_names_the_son_only_when_it_is_expanded():
         planner.expand_one(net, None)  # PREPARE
         planner.expand_one(net, None)  # the deferred son: decided now
         assert deferred.name == decided and [s.name for s in deferred.sons] == sons
+
+
+def test_generated_nets_of_10_100_1000_nodes():
+    for nodes in (10, 100, 1000):
+        net, _ = net_sizes.plan(nodes)
+        assert net.count == nodes and [n.id for n in net.nodes()] == list(range(1, nodes + 1))
+        assert list(net.chain()) == list(leaves(net.root))  # the bottom, in time order
+
+
+def leaves(node):
+    """The nodes without sons under ``node``, depth first (the order of execution)."""
+    if not node.sons:
+        yield node
+    for son in node.sons:
+        yield from leaves(son)
