@@ -12,18 +12,13 @@
   ``Robot.act`` (tips that exit at their first Test cost no tick of their own);
 * entering a first son establishes the monitors of the fathers its climb reaches; when a
   last son finishes, the fathers whose scope ends finish too (4.4). When a node finishes its
-  hypothetical changes are compared with what is sensed (the held object, from HOLDING) and
-  written into the model as actual; a mismatch fails the node;
+  hypothetical changes are compared with what is sensed and made actual
+  (:mod:`~runtime.executive.ledger`); a mismatch fails the node;
 * ``plan NAME(args)`` in an exit (execution-time planning, 4.5.2) halts the motion, plans and
   executes NAME in a child executive from the current world model, then re-runs the
   interrupted tip from its start; at most :data:`MAX_REPLANS` re-plans per task;
 * a branch node chooses the first alternative whose ``when`` holds now (4.6);
 * a failure is traced from the failed node to the root (3.7).
-
-Why commits write facts instead of calling ``WorldModel.commit``: that folds a layer into the
-base only once every layer below it is committed, but nodes finish in execution order, not in
-the order their layers were pushed (a father's layer lies below its sons'), so a finished
-node's facts are written to the base at once and its layer removed.
 """
 
 from __future__ import annotations
@@ -45,6 +40,7 @@ from runtime.executive.events import (
     TipFinished,
 )
 from runtime.executive.expressions import Call, Value
+from runtime.executive.ledger import Ledger
 from runtime.executive.monitors import Scopes
 from runtime.executive.net import Node, ProceduralNet
 from runtime.executive.planner import Planner, PlanningFailed, Step, Stuck
@@ -53,7 +49,7 @@ from runtime.executive.robot import Readings, Robot
 from runtime.executive.statements import Ask, Change, Done, Fail, PlanStatement, Retry, render
 from runtime.executive.tokens import ExpressionError
 from runtime.executive.tote import Exit, Monitor, ToteLoop
-from runtime.executive.vocabulary import HAND, HELD, MissingFact, Situation, holding
+from runtime.executive.vocabulary import MissingFact, Situation, holding
 from runtime.world import WorldModel
 
 __all__ = ["MAX_REPLANS", "MAX_RETRIES", "Executive"]
@@ -73,9 +69,7 @@ class _Shared:
     events: EventSink | None
     steps: int = 0
     replans: int = 0
-    changes: int = 0  # actual world-model changes made so far
-    #: fact -> the count of actual changes when it was last changed (see _finish_node)
-    actual: dict[tuple[str, str], int] = field(default_factory=dict)
+    ledger: Ledger = field(default_factory=Ledger)
     trace: list[str] = field(default_factory=list)
 
     def emit(self, event: Event, line: str | None = None) -> None:
@@ -137,7 +131,11 @@ class Executive:
         ------
         PlanError
             For an unknown action or argument (a did-you-mean hint).
+        RuntimeError
+            If a task was started already (one task per executive).
         """
+        if self.net is not None:
+            raise RuntimeError("this executive has a task already: make a new one")
         try:
             self.net = self.planner.command(action, args, self.robot.readings())
         except PlanningFailed as exc:
@@ -283,7 +281,7 @@ class Executive:
         time = self.robot.readings().time
         for started in (node, *self.scopes.enter(node)):
             if isinstance(started.spec, Step) and started.spec.started < 0:
-                started.spec.started = self.shared.changes
+                started.spec.started = self.shared.ledger.count
             if started is not node:
                 self.shared.emit(ScopeChanged(started.label, True, time))
 
@@ -365,10 +363,7 @@ class Executive:
     def _actual(self, call: Call, situation: Situation) -> None:
         """An actual world-model change (THEN / IF-FAIL statements)."""
         values = [arg.evaluate(situation) for arg in call.args]
-        for (subject, attribute), value in situation.changes(call.function, values):
-            self.world.set(subject, attribute, value)  # type: ignore[arg-type]
-            self.shared.changes += 1
-            self.shared.actual[(subject, attribute)] = self.shared.changes
+        self.shared.ledger.change(self.world, situation.changes(call.function, values))
 
     def _finish_tip(self, tip: Node) -> bool:
         """The tip ended as intended: it and the fathers whose scope ends finish."""
@@ -388,24 +383,11 @@ class Executive:
         if not isinstance(step, Step) or step.layer is None:
             self.shared.emit(NodeFinished(node.label))
             return True
-        readings = self.robot.readings()
-        layer = step.layer
-        sensed = {}
-        if (HAND, HELD) in layer.facts:
-            expected = layer.facts[(HAND, HELD)]
-            believed = self.world.view([]).held()
-            sensed[(HAND, HELD)] = (
-                (expected or believed or "something") if holding(readings) else None
-            )
-        mismatches = self.world.compare(layer, sensed)
+        ledger = self.shared.ledger
+        mismatches = ledger.settle(self.world, step.layer, self.robot.readings(), step.started)
         if mismatches:
             self._fail(node, "not as planned: " + "; ".join(str(m) for m in mismatches))
             return False
-        for (subject, attribute), value in layer.facts.items():
-            if self.shared.actual.get((subject, attribute), -1) > step.started:
-                continue  # sensed while the node ran: what happened beats what was planned
-            self.world.set(subject, attribute, value)
-        self.world.rollback(layer)
         step.layer = None
         self.shared.emit(NodeFinished(node.label))
         return True

@@ -140,3 +140,13 @@ def test_a_monitor_fires_in_a_descendant_but_not_outside_its_scope():
     assert report.failure == ("DOWN failed: the hand went below 0.7, while LOW, while DIP")
     # the same motion after LOW's scope (node 4 DOWN, outside) was never reached
     assert all(node != "4 DOWN" for node, _ in exits(events))
+
+
+def test_retry_reruns_the_primitive_a_bounded_number_of_times():
+    text = EXITS.replace("if-fail: \"fail 'the arm did not move'\"", 'if-fail: "retry"')
+    robot = FakeRobot.from_world(small_world(), stall_at=1)
+    report, events, robot, _ = run(text, "GO", robot, Z=0.8)
+    assert exits(events) == [("1 GO", "if-fail")] * 4
+    assert (
+        report.steps == 4 and report.failure == "GO failed: still failing after 3 retries (IF-FAIL)"
+    )
