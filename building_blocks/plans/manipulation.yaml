@@ -6,8 +6,9 @@
 # jaws close along global y, so hand yaw = object yaw grasps the object across its width; the
 # hand's position is the grasp point between the fingertips; the Panda's jaws open 0.08 m at
 # most. Positions are the centres of the objects' boxes (what LOCATION and FREE_SPOT give), so
-# a hand at LOCATION(OBJ) holds the object at its centre. Speeds in m/s, jaw rates in m/s,
-# turn rates in rad/s, forces in N: first guesses, tuned against pybullet by the lead.
+# a hand at LOCATION(OBJ) holds the object at its centre (a standing object is held GRIP(OBJ)
+# above its centre). Speeds in m/s, jaw rates in m/s, turn rates in rad/s, forces in N: first
+# guesses, tuned against pybullet by the lead.
 
 plans:
   # -- the command ---------------------------------------------------------------------------
@@ -80,7 +81,7 @@ plans:
     goal: "descend to {OBJ}"
     alternatives:
       - when: STANDING(OBJ)                   # grasp a standing object high on its length
-        subplans: ["LOWER(OBJ, ABOVE(LOCATION(OBJ), LENGTH(OBJ) / 4))"]
+        subplans: ["LOWER(OBJ, ABOVE(LOCATION(OBJ), GRIP(OBJ)))"]
       - when: true
         subplans: ["LOWER(OBJ, LOCATION(OBJ))"]
 
@@ -130,7 +131,7 @@ plans:
   TRAVEL:
     args: [OBJ, TARGET]
     goal: "move {OBJ} above its place"
-    primitive: "MOVE_TO(SAFE_TRAJEC(HAND, ABOVE(TARGET, 0.03), OBJ), 0.2)"
+    primitive: "MOVE_TO(SAFE_TRAJEC(HAND, ABOVE(TARGET, GRIP(OBJ) + 0.03), OBJ), 0.2)"
     until: "ARRIVED(0.005) then done"
     if-fail: "fail 'the arm did not move'"
     default-end: "ELAPSED > 30 then fail 'did not get above the place'"
@@ -148,7 +149,7 @@ plans:
   PLACE:
     args: [OBJ, TARGET]
     goal: "lower {OBJ} onto its place"
-    primitive: "MOVE_TO(TARGET, 0.05)"
+    primitive: "MOVE_TO(ABOVE(TARGET, GRIP(OBJ)), 0.05)"
     until: "ARRIVED(0.004) then done"
     while: "HOLDING if-fail fail 'object not sensed between the jaws'"
     if-fail: "done"                           # resting on the surface a little early
@@ -158,7 +159,7 @@ plans:
     args: [OBJ]
     goal: "let go of {OBJ}"
     primitive: OPEN_JAWS(0.05)
-    until: "NOT HOLDING then CLEARHELD(); SETLOC(OBJ, HAND); done"
+    until: "NOT HOLDING then CLEARHELD(); SETLOC(OBJ, ABOVE(HAND, -GRIP(OBJ))); done"
     default-end: "ELAPSED > 4 then fail 'the jaws did not let go of {OBJ}'"
 
   RETRACT:

@@ -227,6 +227,12 @@ def holding(readings: Readings) -> bool:
     return readings.sees("between", readings.jaw_gap + 1e-9) and readings.jaw_force > HOLDING_FORCE
 
 
+def _grip(s: Situation, args: tuple) -> float:
+    obj = _text(args[0], "GRIP's object")
+    standing = s.model().orientation(obj)[1] == "standing"
+    return s.model().length(obj) / 4.0 if standing else 0.0
+
+
 def _dropped(s: Situation, args: tuple) -> list[tuple[Fact, Value]]:
     """The object fell: it lies on the surface under the hand, and nothing is held."""
     return [*_found(s, args), ((HAND, HELD), None)]
@@ -274,6 +280,8 @@ _TABLE: list[Function] = [
     Function("STANDING", 1, "world", "whether the object stands (length vertical)",
              lambda s, a: s.model().orientation(_text(a[0], "STANDING's object"))[1]
              == "standing"),
+    Function("GRIP", 1, "world", "height of the grasp point above the box centre: a quarter "
+             "of the length for a standing object, 0 for a lying one", _grip),
     Function("ON", 1, "world", "the surface the object rests on, or NONE while held",
              lambda s, a: s.model().on(_text(a[0], "ON's object"))),
     Function("SURFACE_CENTER", 1, "world", "centre of a surface's top face",
