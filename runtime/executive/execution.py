@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from compiler.errors import PomdpcError
 from runtime.executive.events import (
     Event,
     EventSink,
@@ -43,7 +44,7 @@ from runtime.executive.expressions import Call, Value
 from runtime.executive.ledger import Ledger
 from runtime.executive.monitors import Scopes
 from runtime.executive.net import Node, ProceduralNet
-from runtime.executive.planner import Planner, PlanningFailed, Step, Stuck
+from runtime.executive.planner import Planner, PlanningFailed, Step, Stuck, error_text
 from runtime.executive.plans import PlanLibrary
 from runtime.executive.robot import Readings, Robot
 from runtime.executive.statements import Ask, Change, Done, Fail, PlanStatement, Retry, render
@@ -216,7 +217,7 @@ class Executive:
             for wanted, surveillance in plan.needs:
                 try:
                     values = tuple(a.evaluate(situation) for a in wanted.args)
-                except (ExpressionError, MissingFact):
+                except EVALUATION_ERRORS:
                     continue
                 if wanted.function != missing.function or values != tuple(missing.arguments):
                     continue
@@ -243,8 +244,8 @@ class Executive:
             readings = self.robot.readings()
             try:
                 exit_ = self.loop.test(readings)
-            except (ExpressionError, MissingFact) as exc:
-                self._fail(self.loop.node, str(getattr(exc, "message", exc)))
+            except EVALUATION_ERRORS as exc:
+                self._fail(self.loop.node, error_text(exc))
                 return
             if exit_ is None:
                 self.robot.act(self.loop.operate(readings))
@@ -288,7 +289,12 @@ class Executive:
     def _branch(self, node: Node) -> None:
         situation = Situation(node.params, self.planner.view_before(node), self.robot.readings())
         for alternative in node.alternatives:
-            if alternative.spec.evaluate(situation) is True:  # type: ignore[attr-defined]
+            try:
+                chosen = alternative.spec.evaluate(situation) is True  # type: ignore[attr-defined]
+            except EVALUATION_ERRORS as exc:
+                self._fail(node, error_text(exc))
+                return
+            if chosen:
                 self.shared.trace.append(
                     f"branch {node.label}: alternative {alternative.index + 1}"
                 )
@@ -304,8 +310,8 @@ class Executive:
         try:
             self.loop = ToteLoop(node, step.plan, self.planner.view_before(node), readings,
                                  self.scopes.monitors)  # fmt: skip
-        except (ExpressionError, MissingFact) as exc:
-            self._fail(node, str(getattr(exc, "message", exc)))
+        except EVALUATION_ERRORS as exc:
+            self._fail(node, error_text(exc))
             return False
         self.shared.steps += 1
         event = PrimitiveStarted(self.shared.steps, node.name, holding(readings))
@@ -328,8 +334,8 @@ class Executive:
             if isinstance(statement, Change):
                 try:
                     self._actual(statement.call, situation)
-                except (ExpressionError, MissingFact) as exc:
-                    self._fail(tip, str(getattr(exc, "message", exc)))
+                except EVALUATION_ERRORS as exc:
+                    self._fail(tip, error_text(exc))
                     return
             else:
                 outcome = statement
@@ -395,7 +401,11 @@ class Executive:
     # -- children: plan-time execution and execution-time planning ------------------------
     def _spawn(self, call: Call, situation: Situation, context: Node) -> None:
         plan = self.plans[call.function]
-        values = [arg.evaluate(situation) for arg in call.args]
+        try:
+            values = [arg.evaluate(situation) for arg in call.args]
+        except EVALUATION_ERRORS as exc:
+            self._fail(context, error_text(exc))
+            return
         inherited = tuple(m for m in self.scopes.monitors if m.owner.father is None)
         child = Executive(self.plans, self.world, self.robot, _shared=self.shared,
                           _inherited=inherited if not self.planning else ())  # fmt: skip
@@ -460,6 +470,11 @@ class Executive:
         if not isinstance(step, Step) or step.plan is None or step.plan.is_tip:
             return []
         return [Monitor(node, clause) for clause in step.plan.monitors]
+
+
+#: What evaluating an expression may raise: its own errors, a missing fact, and a world
+#: model's question about something it does not know (an unknown object's name).
+EVALUATION_ERRORS = (ExpressionError, MissingFact, PomdpcError)
 
 
 def _depth(node: Node) -> int:

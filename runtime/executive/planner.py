@@ -40,7 +40,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
-from compiler.errors import did_you_mean
+from compiler.errors import PomdpcError, did_you_mean
 from runtime.executive.expressions import Call, Value
 from runtime.executive.net import Node, ProceduralNet
 from runtime.executive.plans import Conditional, Deferred, Edit, Plan, PlanError, PlanLibrary
@@ -50,7 +50,7 @@ from runtime.executive.tokens import ExpressionError
 from runtime.executive.vocabulary import Fact, MissingFact, Situation, WorldView
 from runtime.world import Layer, WorldModel
 
-__all__ = ["PlanningFailed", "Planner", "Step", "Stuck"]
+__all__ = ["PlanningFailed", "Planner", "Step", "Stuck", "error_text", "layers_before"]
 
 
 class PlanningFailed(Exception):
@@ -126,8 +126,8 @@ class Planner:
         try:
             net.root.params = self._bind(plan, dict(args), situation)
             self._attach(net.root, readings)
-        except ExpressionError as exc:
-            raise PlanningFailed(exc.message, net.root) from None
+        except (ExpressionError, PomdpcError) as exc:
+            raise PlanningFailed(error_text(exc), net.root) from None
         return net
 
     # -- one expansion cycle --------------------------------------------------------------
@@ -173,8 +173,8 @@ class Planner:
                 branches = [(a, self._sons(a.subplans, situation, node)) for a in plan.alternatives]
             else:
                 sons = self._sons(plan.subplans, situation, node)
-        except ExpressionError as exc:
-            raise PlanningFailed(exc.message, node) from None
+        except (ExpressionError, PomdpcError) as exc:
+            raise PlanningFailed(error_text(exc), node) from None
         # everything is decided: now change the net
         if step.deferred is not None:
             net.rename(node, plan.name, params, Step(plan))
@@ -229,8 +229,8 @@ class Planner:
                 for call in step.plan.changes
                 for change in situation.changes(call.function, self._args(call, situation))
             ]
-        except (ExpressionError, MissingFact) as exc:
-            raise PlanningFailed(str(getattr(exc, "message", exc)), node) from None
+        except (ExpressionError, MissingFact, PomdpcError) as exc:
+            raise PlanningFailed(error_text(exc), node) from None
         if step.changes and self.world is not None:
             step.layer = self.world.push_layer(f"{node.id} {step.goal}")
             for (subject, attribute), value in step.changes:
@@ -303,6 +303,17 @@ class Planner:
             net.interchange(targets[0], targets[1])
         else:
             net.copy_features(targets[0], targets[1])
+
+
+def error_text(exc: Exception) -> str:
+    """An evaluation error's message with its hint, for a failure trace.
+
+    >>> error_text(ExpressionError("unknown object 'Rok'", 0, "did you mean 'Rock'?"))
+    "unknown object 'Rok' (did you mean 'Rock'?)"
+    """
+    message = str(getattr(exc, "message", exc))
+    hint = getattr(exc, "hint", None)
+    return f"{message} ({hint})" if hint else message
 
 
 def layers_before(node: Node) -> list[Layer]:

@@ -229,3 +229,9 @@ def test_execution_time_branching_chooses_on_the_readings_when_executed():
     # DOWN lowered the hand to 0.8 first, so the second alternative ran
     assert [e.node for e in events if isinstance(e, TipFinished)] == ["2 DOWN", "5 LOW", "6 LOW"]
     assert "branch 3 CHOOSE: alternative 2" in executive.report().trace
+
+
+def test_an_object_that_is_not_there_fails_clearly():
+    report = Task().run(OBJ="Rock #21", DEST="shelf")
+    assert report.status is Status.FAILED
+    assert report.failure == "PUT failed: unknown object 'Rock #21' (did you mean 'Rock #12'?)"
