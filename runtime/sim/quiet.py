@@ -21,7 +21,7 @@ import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-__all__ = ["quiet"]
+__all__ = ["pybullet", "pybullet_data", "quiet"]
 
 
 @contextmanager
@@ -46,9 +46,10 @@ def quiet(fd: int = 1) -> Iterator[None]:
     >>> written
     7
     """
-    # Python's buffer must be flushed first, or text printed before the block would be
+    # Python's buffers must be flushed first, or text printed before the block would be
     # written later into /dev/null (or text printed inside it would surface afterwards).
     sys.stdout.flush()
+    sys.stderr.flush()
     saved = os.dup(fd)
     try:
         with open(os.devnull, "wb") as sink:
@@ -57,6 +58,15 @@ def quiet(fd: int = 1) -> Iterator[None]:
                 yield
             finally:
                 sys.stdout.flush()
+                sys.stderr.flush()
                 os.dup2(saved, fd)
     finally:
         os.close(saved)
+
+
+# pybullet's module initialisation prints "pybullet build time: ..." to descriptor 2: every
+# module of the sim imports pybullet from here, so a command's stderr carries only its own
+# messages.
+with quiet(2):
+    import pybullet
+    import pybullet_data

@@ -44,9 +44,9 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-import pybullet as p
 
 from runtime.executive.robot import PRIMITIVES, Primitive, Readings, Vector
+from runtime.sim.quiet import pybullet as p
 from runtime.sim.scene import (
     ARM_JOINTS,
     FINGER_FORCE,

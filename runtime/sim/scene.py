@@ -33,12 +33,11 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import pybullet as p
-import pybullet_data
 
 from compiler.errors import PomdpcError
 from runtime.executive.robot import Vector
-from runtime.sim.quiet import quiet
+from runtime.sim.quiet import pybullet as p
+from runtime.sim.quiet import pybullet_data, quiet
 from runtime.world import ObjectSpec, SurfaceSpec, WorldDescription
 from runtime.world.geometry import box_halves
 
