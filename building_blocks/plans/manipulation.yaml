@@ -42,9 +42,11 @@ plans:
   PICKUP:
     args: [OBJ]
     goal: "PICKUP {OBJ}"
-    needs:
+    needs:                                    # after a drop the location is unknown
       "LOCATION(OBJ)": "LOCATE(OBJ)"
     subplans:
+      - if: NOT ARM_REACH(LOCATION(OBJ))
+        then: ["fail 'the arm cannot reach {OBJ}'"]
       - OPEN()
       - APPROACH(OBJ)
       - ALIGN(OBJ)
@@ -98,7 +100,7 @@ plans:
     args: [OBJ]
     goal: "grasp {OBJ}"
     primitive: "CLOSE_JAWS(0.05, 20)"
-    until: "JAW_FORCE > 5 then SETHELD(OBJ); done"
+    until: "JAW_FORCE > 15 AND HOLDING then SETHELD(OBJ); done"    # a firm grip (the force cap is 20 N)
     default-end: "GAP < 0.005 then fail 'closed on nothing'"
 
   LIFT:
@@ -206,15 +208,58 @@ plans:
     default-end: "ELAPSED > 20 then fail 'did not push {OBJ} far enough'"
 
   # -- surveillance (plan-time execution, 4.5.1) ------------------------------------------------
+  # The `ahead` ray looks down from the palm, PALM metres above the grasp point (the sim's
+  # PALM_OFFSET). The hand scans 2 cm above the object's height over a square around where the
+  # object was last seen, until the ray meets something higher than half the object's height;
+  # then three chords (along x, y, x) through the point found centre the estimate: each chord
+  # goes to one side, sweeps back until the ray meets the object, goes to the other side and
+  # sweeps back again, and the midpoint of the two edges is the new estimate.
   LOCATE:
-    args: [OBJ, "AROUND = SURFACE_CENTER(ON(OBJ))"]
+    args: [OBJ, "AROUND = LAST_SEEN(OBJ)", "HALF = 0.10", "PALM = 0.038"]
     goal: "LOCATE {OBJ}"
     subplans:
-      - "SCAN(OBJ, AROUND)"
+      - "SCAN(OBJ, AROUND, HALF, PALM)"
+      - "CHORD(OBJ, [1, 0, 0], PALM)"
+      - "CHORD(OBJ, [0, 1, 0], PALM)"
+      - "CHORD(OBJ, [1, 0, 0], PALM)"
 
   SCAN:
-    args: [OBJ, AROUND]
+    args: [OBJ, AROUND, HALF, PALM]
     goal: "scan for {OBJ} with the ahead sensor"
-    primitive: "MOVE_TO(SCAN_PATH(AROUND, 0.15, 0.06, 0.03), 0.2)"   # tuned for a palm 6 cm up
-    until: "SEES('ahead', 0.10) then FOUND(OBJ); done"
+    primitive: "MOVE_TO(SCAN_PATH(AROUND, HALF, HEIGHT(OBJ) + 0.02, 0.02), 0.15)"
+    until: "SEES('ahead', PALM + 0.02 + HEIGHT(OBJ) / 2) then SETFACT(OBJ, 'mid', HAND); FOUND(OBJ, HAND); done"
+    if-fail: "fail 'the arm did not move'"
     default-end: "ARRIVED(0.005) then fail 'did not find {OBJ}'"
+
+  CHORD:
+    args: [OBJ, DIR, PALM]
+    goal: "centre on {OBJ}"
+    subplans:
+      - "SIDE(OBJ, -1 * DIR)"
+      - "SWEEP_IN(OBJ, DIR, PALM)"
+      - "SIDE(OBJ, DIR)"
+      - "SWEEP_BACK(OBJ, -1 * DIR, PALM)"
+
+  SIDE:                                       # beside the estimate, beyond the object's reach
+    args: [OBJ, DIR]
+    goal: "move beside {OBJ}"
+    primitive: "MOVE_TO(FACT(OBJ, 'mid') + (LENGTH(OBJ) / 2 + 0.03) * DIR, 0.15)"
+    until: "ARRIVED(0.003) then done"
+    if-fail: "fail 'the arm did not move'"
+    default-end: "ELAPSED > 10 then fail 'did not get beside {OBJ}'"
+
+  SWEEP_IN:                                   # toward the other side: the first edge
+    args: [OBJ, DIR, PALM]
+    goal: "sweep over {OBJ}"
+    primitive: "MOVE_TO(FACT(OBJ, 'mid') + (LENGTH(OBJ) / 2 + 0.03) * DIR, 0.05)"
+    until: "SEES('ahead', PALM + 0.02 + HEIGHT(OBJ) / 2) then SETFACT(OBJ, 'edge', HAND); done"
+    if-fail: "fail 'the arm did not move'"
+    default-end: "ARRIVED(0.003) then fail 'lost sight of {OBJ}'"
+
+  SWEEP_BACK:                                 # back: the second edge; the midpoint is the estimate
+    args: [OBJ, DIR, PALM]
+    goal: "sweep back over {OBJ}"
+    primitive: "MOVE_TO(FACT(OBJ, 'mid') + (LENGTH(OBJ) / 2 + 0.03) * DIR, 0.05)"
+    until: "SEES('ahead', PALM + 0.02 + HEIGHT(OBJ) / 2) then SETFACT(OBJ, 'mid', (FACT(OBJ, 'edge') + HAND) / 2); FOUND(OBJ, (FACT(OBJ, 'edge') + HAND) / 2); done"
+    if-fail: "fail 'the arm did not move'"
+    default-end: "ARRIVED(0.003) then fail 'lost sight of {OBJ}'"

@@ -164,8 +164,14 @@ class ToteLoop:
         """The scope conditions are evaluated in now."""
         elapsed = readings.time - self.started
         stuck = stalled(self.name, self.history, readings.time)
+        heading = None
+        if self.waypoints:
+            aim = self.waypoints[self.waypoint]
+            gap = math.dist(readings.hand, aim)
+            if gap > 1e-9:
+                heading = tuple((a - h) / gap for a, h in zip(aim, readings.hand, strict=True))
         return Situation(params if params is not None else self.node.params, self.world,
-                         readings, elapsed, stuck, self.target)  # fmt: skip
+                         readings, elapsed, stuck, self.target, heading)  # fmt: skip
 
     def test(self, readings: Readings) -> Exit | None:
         """The Test of TOTE: the first pending condition that exits, or None to go on."""

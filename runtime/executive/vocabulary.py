@@ -20,7 +20,7 @@ Examples
 >>> FUNCTIONS["HEAVY"].arity, FUNCTIONS["HEAVY"].kind
 (1, 'world')
 >>> sorted(n for n, f in FUNCTIONS.items() if f.kind == "change")
-['CLEARHELD', 'DROPPED', 'FOUND', 'SETHELD', 'SETLOC']
+['CLEARHELD', 'DROPPED', 'FOUND', 'SETFACT', 'SETHELD', 'SETLOC']
 """
 
 from __future__ import annotations
@@ -60,7 +60,7 @@ STALL_DISTANCE = 0.001
 STALL_WINDOW = 0.25
 
 #: How facts are spelt for the world model: (subject, attribute).
-LOCATION = "location"
+LOCATION, ON, LAST_SEEN = "location", "on", "last_seen"
 HAND, HELD = "hand", "holding"
 Fact = tuple[str, str]
 
@@ -104,6 +104,7 @@ class WorldView(Protocol):
     def surfaces(self) -> list[str]: ...
     def surface_box(self, surface: str) -> object: ...
     def on(self, obj: str) -> str | None: ...
+    def get(self, subject: str, attribute: str) -> object: ...
 
 
 @dataclass
@@ -126,6 +127,8 @@ class Situation:
         The position monitor's verdict for the running primitive.
     target : Vector or None
         Where the running MOVE_TO ends (the last waypoint of a path), for ARRIVED.
+    heading : Vector or None
+        Unit vector from the hand toward the running MOVE_TO's current waypoint (HEADING).
     """
 
     params: Mapping[str, Value]
@@ -134,6 +137,7 @@ class Situation:
     elapsed: float = 0.0
     stalled: bool = False
     target: Vector | None = None
+    heading: Vector | None = None
 
     def name(self, name: str) -> Value:
         if name in self.params:
@@ -233,20 +237,60 @@ def _grip(s: Situation, args: tuple) -> float:
     return s.model().length(obj) / 4.0 if standing else 0.0
 
 
+def _height(world: WorldView, obj: str) -> float:
+    """The vertical side of the object's box: its length standing, its depth lying."""
+    standing = world.orientation(obj)[1] == "standing"
+    return world.length(obj) if standing else world.depth(obj)
+
+
+def _surface_under(world: WorldView, point: Vector) -> tuple[str | None, float]:
+    """The surface with the highest top under ``point`` (not above it): its name and top."""
+    best: tuple[str | None, float] = (None, -math.inf)
+    for name in world.surfaces():
+        top = world.surface_top(name)
+        if _under(world, name, point) and top <= point[2] + 1e-3 and top > best[1]:
+            best = (name, top)
+    return best
+
+
+def _setloc(s: Situation, args: tuple) -> list[tuple[Fact, Value]]:
+    obj, where = _text(args[0], "SETLOC's object"), _vector(args[1], "SETLOC's point")
+    bottom = (where[0], where[1], where[2] - _height(s.model(), obj) / 2.0)
+    surface, _ = _surface_under(s.model(), bottom)
+    return [((obj, LOCATION), where), ((obj, ON), surface)]
+
+
 def _dropped(s: Situation, args: tuple) -> list[tuple[Fact, Value]]:
-    """The object fell: it lies on the surface under the hand, and nothing is held."""
-    return [*_found(s, args), ((HAND, HELD), None)]
+    """The object fell out of the hand: nothing is held, the object lies somewhere on the
+    surface under the hand, its location unknown (LOCATE looks around LAST_SEEN)."""
+    obj = _text(args[0], "DROPPED's object")
+    hand = s.sensors().hand
+    surface, top = _surface_under(s.model(), hand)
+    seen = (hand[0], hand[1], top if surface is not None else hand[2])
+    return [((HAND, HELD), None), ((obj, LOCATION), None), ((obj, ON), surface),
+            ((obj, LAST_SEEN), seen)]  # fmt: skip
 
 
 def _found(s: Situation, args: tuple) -> list[tuple[Fact, Value]]:
-    """The object lies under the hand, on the highest surface top below the hand."""
-    obj = _text(args[0], "the object")
-    hand = s.sensors().hand
+    """The object was sensed at ``p`` (x, y): it rests on the highest surface top below p."""
+    obj, where = _text(args[0], "FOUND's object"), _vector(args[1], "FOUND's point")
     world = s.model()
-    tops = [world.surface_top(name) for name in world.surfaces() if _under(world, name, hand)]
-    top = max((t for t in tops if t <= hand[2] + 1e-6), default=min(tops, default=hand[2]))
-    centre = (hand[0], hand[1], top + world.depth(obj) / 2.0)
-    return [((obj, LOCATION), centre)]
+    surface, top = _surface_under(world, where)
+    if surface is None:
+        raise ExpressionError(f"no surface under {_show(where)} for {obj}")
+    centre = (where[0], where[1], top + _height(world, obj) / 2.0)
+    return [((obj, LOCATION), centre), ((obj, ON), surface)]
+
+
+def _last_seen(s: Situation, args: tuple) -> Value:
+    obj = _text(args[0], "LAST_SEEN's object")
+    seen = s.model().get(obj, LAST_SEEN)
+    if seen is not None:
+        return tuple(float(v) for v in seen)  # type: ignore[union-attr]
+    surface = s.model().on(obj)
+    if surface is None:
+        raise ExpressionError(f"nothing tells where {obj} was last seen")
+    return _top_centre(s.model(), surface)
 
 
 def _under(world: WorldView, surface: str, point: Vector) -> bool:
@@ -286,6 +330,13 @@ _TABLE: list[Function] = [
              lambda s, a: s.model().on(_text(a[0], "ON's object"))),
     Function("SURFACE_CENTER", 1, "world", "centre of a surface's top face",
              lambda s, a: _top_centre(s.model(), _text(a[0], "SURFACE_CENTER's surface"))),
+    Function("HEIGHT", 1, "world", "the vertical side of the object's box (length if standing)",
+             lambda s, a: _height(s.model(), _text(a[0], "HEIGHT's object"))),
+    Function("LAST_SEEN", 1, "world", "where the object was last seen (its surface's centre "
+             "if never)", _last_seen),
+    Function("FACT", 2, "world", "a stored fact: attribute a of subject s, or NONE",
+             lambda s, a: _fact(s.model().get(_text(a[0], "FACT's subject"),
+                                              _text(a[1], "FACT's attribute")))),
     Function("HELD", 0, "world", "the object the model believes is in the hand, or NONE",
              lambda s, a: s.model().held()),
     Function("SURFACE_TOP", 1, "world", "height of a surface's top, m",
@@ -309,6 +360,8 @@ _TABLE: list[Function] = [
     # sensors (section 1.1) and the running primitive
     Function("HAND", 0, "sensor", "global position of the grasp point, m",
              _sensor(lambda r: tuple(float(v) for v in r.hand))),
+    Function("HEADING", 0, "sensor", "unit vector toward the running MOVE_TO's current waypoint",
+             lambda s, a: s.heading),
     Function("HAND_YAW", 0, "sensor", "the hand's twist about z, rad", _sensor(lambda r: r.yaw)),
     Function("GAP", 0, "sensor", "distance between the fingers, m",
              _sensor(lambda r: r.jaw_gap)),
@@ -348,17 +401,20 @@ _TABLE: list[Function] = [
     Function("POINT", 3, "vector", "the vector [x, y, z] of three numbers",
              lambda s, a: tuple(float(v) for v in a)),
     # world-model changes (statements and changes: lists only)
-    Function("SETLOC", 2, "change", "the object's location becomes p",
-             lambda s, a: [((_text(a[0], "SETLOC's object"), LOCATION),
-                            _vector(a[1], "SETLOC's point"))]),
-    Function("SETHELD", 1, "change", "the object is in the hand",
-             lambda s, a: [((HAND, HELD), _text(a[0], "SETHELD's object"))]),
+    Function("SETLOC", 2, "change", "the object's location becomes p (on the surface below)",
+             _setloc),
+    Function("SETHELD", 1, "change", "the object is in the hand (on no surface)",
+             lambda s, a: [((HAND, HELD), _text(a[0], "SETHELD's object")),
+                           ((_text(a[0], "SETHELD's object"), ON), None)]),
     Function("CLEARHELD", 0, "change", "nothing is in the hand",
              lambda s, a: [((HAND, HELD), None)]),
-    Function("DROPPED", 1, "change", "the object fell: on the surface under the hand, not held",
-             _dropped),
-    Function("FOUND", 1, "change", "the object was sensed under the hand, on the surface below",
-             _found),
+    Function("DROPPED", 1, "change", "the object fell: not held, location unknown, last seen "
+             "on the surface under the hand", _dropped),
+    Function("FOUND", 2, "change", "the object was sensed at p (x, y): its location on the "
+             "surface below", _found),
+    Function("SETFACT", 3, "change", "store value v as attribute a of subject s", 
+             lambda s, a: [((_text(a[0], "SETFACT's subject"), _text(a[1], "SETFACT's "
+                                                                       "attribute")), a[2])]),
 ]  # fmt: skip
 
 #: The vocabulary, by name.
@@ -387,6 +443,12 @@ def _scan(centre: Value, half: Value, height: Value, step: Value) -> tuple:
         xs = (c[0] - h, c[0] + h) if k % 2 == 0 else (c[0] + h, c[0] - h)
         path.extend((round(x, 9), round(y, 9), round(c[2] + up, 9)) for x in xs)
     return tuple(path)
+
+
+def _fact(value: object) -> Value:
+    if isinstance(value, tuple | list):
+        return tuple(float(v) if _number(v) else v for v in value)
+    return value  # type: ignore[return-value]
 
 
 def _float(value: Value) -> float:

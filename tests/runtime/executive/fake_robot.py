@@ -1,7 +1,7 @@
 """A kinematic robot for the executive's tests (no physics, no pybullet).
 
 A point hand moves at the commanded speed; jaws stop on an object whose box lies between
-them (its extent across the jaws at the hand's yaw) and then press with :data:`GRIP_FORCE`;
+them (its extent across the jaws at the hand's yaw) and then press with the commanded force;
 a held object follows the hand; a scripted drop (at act number N) lets the object fall onto
 whatever is below it; a scripted stall freezes every motion from act number M. Proximity:
 ``between`` sees an object whose box contains the grasp point, ``ahead`` looks down from the
@@ -30,7 +30,7 @@ AHEAD_RANGE = 0.3
 #: How far a released box may reach into the top it rests on (m).
 SINK = 0.005
 #: The ``ahead`` sensor looks down from the palm, this far above the grasp point (m).
-PALM_HEIGHT = 0.06
+PALM_HEIGHT = 0.038  # the sim's PALM_OFFSET
 
 WORLD = """
 world: test
@@ -79,7 +79,9 @@ class FakeRobot:
     hand : Vector
         Where the hand starts.
     drop_at : int, optional
-        At this act (1-based) a held object falls.
+        At this act (1-based) a held object falls ...
+    drop_shift : (float, float)
+        ... this far sideways (x, y) from where it was held.
     stall_at : int, optional
         From this act on nothing moves.
     """
@@ -88,14 +90,16 @@ class FakeRobot:
 
     def __init__(self, boxes: list[Box], tops: list[tuple[Vector, Vector]],
                  hand: Vector = (0.3, 0.0, 0.9), drop_at: int | None = None,
-                 stall_at: int | None = None):  # fmt: skip
+                 stall_at: int | None = None,
+                 drop_shift: tuple[float, float] = (0.0, 0.0)):  # fmt: skip
         self.boxes = {b.name: b for b in boxes}
         self.tops = tops
         self.hand, self.yaw, self.gap = hand, 0.0, 0.04
         self.time, self.acts = 0.0, 0
         self.held: str | None = None
+        self.grip_force = GRIP_FORCE
         self.offset: Vector = (0.0, 0.0, 0.0)
-        self.drop_at, self.stall_at = drop_at, stall_at
+        self.drop_at, self.stall_at, self.drop_shift = drop_at, stall_at, drop_shift
         self.dropped_at: int | None = None
         self.log: list[Primitive] = []
 
@@ -169,7 +173,7 @@ class FakeRobot:
             "right": math.inf,
         }  # fmt: skip
         return Readings(self.time, self.hand, self.yaw, (), (), proximity, self.gap,
-                        GRIP_FORCE if gripping is not None else 0.0,
+                        self.grip_force if gripping is not None else 0.0,
                         (0.0, 0.0, -9.81 * weight),
                         math.dist(self.hand, (0.0, 0.0, 0.958)))  # fmt: skip
 
@@ -198,6 +202,7 @@ class FakeRobot:
             if self.held is not None and self.gap > self._extent(self.boxes[self.held]) + 0.002:
                 self._release()
         elif name == "CLOSE_JAWS":
+            self.grip_force = float(p["force"])  # type: ignore[arg-type]  # pressing at the cap
             box = self._between()
             floor = self._extent(box) if box is not None else 0.0
             self.gap = max(floor, self.gap - float(p["rate"]) * self.period)  # type: ignore[arg-type]
@@ -231,6 +236,8 @@ class FakeRobot:
         self.held = None
         self.dropped_at = self.acts
         self.gap = max(self.gap, self._extent(box) + 0.005)  # the jaws now hold nothing
+        dx, dy = self.drop_shift  # knocked sideways, like the sim's knock_held_object
+        box.center = (box.center[0] + dx, box.center[1] + dy, box.center[2])
         self._settle(box)
 
     def _settle(self, box: Box) -> None:

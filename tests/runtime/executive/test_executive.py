@@ -94,19 +94,44 @@ def test_hypothetical_changes_are_seen_by_later_nodes_only():
     assert task.world.layers == ()
 
 
-def test_a_drop_during_carry_is_replanned_and_the_task_completes():
-    task = Task(drop_at_held=3)  # the third primitive started holding the rock: TRAVEL
+LOCATING = ["SCAN", *["SIDE", "SWEEP_IN", "SIDE", "SWEEP_BACK"] * 3]
+
+
+@pytest.mark.parametrize("shift", [(0.0, 0.0), (0.05, -0.03), (-0.04, 0.06)])
+def test_a_drop_during_carry_is_replanned_and_the_task_completes(shift):
+    # the third primitive started holding the rock is TRAVEL; the rock falls `shift` aside
+    task = Task(drop_at_held=3, drop_shift=shift)
     report = task.run()
-    assert report.status is Status.DONE and report.replans == 1
+    assert report.status is Status.DONE and report.replans == 1, report.failure
     fired = [e for e in task.events if isinstance(e, MonitorFired)]
     assert [(e.owner, e.node) for e in fired] == [("4 CARRY", "13 TRAVEL")]
     assert [e.plan for e in task.events if isinstance(e, Replanned)] == ["PICKUP"]
-    # PICKUP planned afresh, then the interrupted TRAVEL re-run from its start
+    # DROPPED made the location unknown: planning PICKUP ran LOCATE first (plan-time
+    # execution inside execution-time planning), then PICKUP, then the interrupted TRAVEL
+    # again from its start
+    surveys = [e.plan for e in task.events if isinstance(e, PlanTimeExecution)]
+    assert surveys == ["LOCATE"]
     assert task.started()[7:] == [
-        "TRAVEL", "OPEN", "APPROACH", "ALIGN", "LOWER", "GRASP", "LIFT", "TRAVEL", "PLACE",
-        "RELEASE", "RETRACT",
+        "TRAVEL", *LOCATING, "OPEN", "APPROACH", "ALIGN", "LOWER", "GRASP", "LIFT", "TRAVEL",
+        "PLACE", "RELEASE", "RETRACT",
     ]  # fmt: skip
     assert task.robot.dropped_at is not None and on_shelf(task.robot)
+
+
+def test_locate_finds_the_centre_of_a_knocked_object():
+    task = Task(drop_at_held=3, drop_shift=(0.05, -0.03))
+    found: list[tuple] = []
+
+    def record(event: object) -> None:
+        task.record(event)
+        if isinstance(event, PrimitiveStarted) and event.node == "OPEN" and task.robot.dropped_at:
+            actual = task.world.view([]).location("Rock #12")  # the base: no hypothesis
+            found.append((actual, task.robot.boxes["Rock #12"].center))
+
+    task.executive.shared.events = record
+    assert task.run().status is Status.DONE
+    estimate, truth = found[0]
+    assert math.dist(estimate, truth) < 0.005  # three chords centre it within 5 mm
 
 
 def test_re_plans_are_bounded():

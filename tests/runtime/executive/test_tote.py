@@ -11,7 +11,7 @@ from runtime.executive import (
     parse_plans,
 )
 from runtime.world import WorldModel
-from tests.runtime.executive.fake_robot import FakeRobot, small_world
+from tests.runtime.executive.fake_robot import PALM_HEIGHT, FakeRobot, small_world
 
 EXITS = """
 plans:
@@ -56,7 +56,8 @@ def test_while_must_hold_throughout():
     report, events, robot, _ = run(EXITS, "GO", Z=0.55)  # the palm nears the table top
     assert exits(events) == [("1 GO", "while")]
     assert report.failure == "GO failed: the hand would hit the table"
-    assert robot.hand[2] + 0.06 - 0.625 < 0.05 <= robot.hand[2] + 0.06 + 0.01 - 0.625
+    palm_to_table = robot.hand[2] + PALM_HEIGHT - 0.625
+    assert palm_to_table < 0.05 <= palm_to_table + 0.01  # stopped at the first tick it saw it
 
 
 def test_if_fail_is_the_position_monitor():
