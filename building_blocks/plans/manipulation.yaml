@@ -47,7 +47,7 @@ plans:
     subplans:
       - if: NOT ARM_REACH(LOCATION(OBJ))
         then: ["fail 'the arm cannot reach {OBJ}'"]
-      - OPEN()
+      - OPEN(MIN(GRASP_SPAN(OBJ) + 0.025, 0.078))   # wide enough, no wider: neighbours are near
       - APPROACH(OBJ)
       - ALIGN(OBJ)
       - DESCEND(OBJ)
@@ -56,9 +56,10 @@ plans:
     changes: [SETHELD(OBJ)]
 
   OPEN:
-    goal: "open the jaws"
+    args: [W]
+    goal: "open the jaws to {W}"
     primitive: OPEN_JAWS(0.05)
-    until: "GAP >= 0.075 then done"
+    until: "GAP >= W then done"
     if-fail: "fail 'the jaws did not open'"
     default-end: "ELAPSED > 4 then fail 'the jaws did not open'"
 
@@ -73,8 +74,8 @@ plans:
   ALIGN:
     args: [OBJ]
     goal: "turn the hand to {OBJ}"
-    primitive: "ORIENT(YAW(OBJ), 1.0)"
-    until: "ABS(HAND_YAW - YAW(OBJ)) < 0.02 then done"
+    primitive: "ORIENT(GRASP_YAW(OBJ), 1.0)"      # across the width, or the length if need be
+    until: "ABS(HAND_YAW - GRASP_YAW(OBJ)) < 0.02 then done"
     if-fail: "fail 'the wrist did not turn'"
     default-end: "ELAPSED > 6 then fail 'the wrist did not turn'"
 
@@ -210,7 +211,8 @@ plans:
   # -- surveillance (plan-time execution, 4.5.1) ------------------------------------------------
   # The `ahead` ray looks down from the palm, PALM metres above the grasp point (the sim's
   # PALM_OFFSET). The hand scans 2 cm above the object's height over a square around where the
-  # object was last seen, until the ray meets something higher than half the object's height;
+  # object was last seen, until the ray meets something higher than half the object's height
+# where no other known object stands;
   # then three chords (along x, y, x) through the point found centre the estimate: each chord
   # goes to one side, sweeps back until the ray meets the object, goes to the other side and
   # sweeps back again, and the midpoint of the two edges is the new estimate.
@@ -218,16 +220,16 @@ plans:
     args: [OBJ, "AROUND = LAST_SEEN(OBJ)", "HALF = 0.10", "PALM = 0.038"]
     goal: "LOCATE {OBJ}"
     subplans:
-      - "SCAN(OBJ, AROUND, HALF, PALM)"
+      - "SCAN(OBJ, AROUND, HALF, PALM, SCAN_HEIGHT(OBJ, AROUND, HALF))"
       - "CHORD(OBJ, [1, 0, 0], PALM)"
       - "CHORD(OBJ, [0, 1, 0], PALM)"
       - "CHORD(OBJ, [1, 0, 0], PALM)"
 
   SCAN:
-    args: [OBJ, AROUND, HALF, PALM]
+    args: [OBJ, AROUND, HALF, PALM, H]
     goal: "scan for {OBJ} with the ahead sensor"
-    primitive: "MOVE_TO(SCAN_PATH(AROUND, HALF, HEIGHT(OBJ) + 0.02, 0.02), 0.15)"
-    until: "SEES('ahead', PALM + 0.02 + HEIGHT(OBJ) / 2) then SETFACT(OBJ, 'mid', HAND); FOUND(OBJ, HAND); done"
+    primitive: "MOVE_TO(SCAN_PATH(AROUND, HALF, H, 0.02), 0.15)"
+    until: "SEES_OBJECT(OBJ, PALM) then SETFACT(OBJ, 'mid', HAND); FOUND(OBJ, HAND); done"
     if-fail: "fail 'the arm did not move'"
     default-end: "ARRIVED(0.005) then fail 'did not find {OBJ}'"
 
@@ -252,7 +254,7 @@ plans:
     args: [OBJ, DIR, PALM]
     goal: "sweep over {OBJ}"
     primitive: "MOVE_TO(FACT(OBJ, 'mid') + (LENGTH(OBJ) / 2 + 0.03) * DIR, 0.05)"
-    until: "SEES('ahead', PALM + 0.02 + HEIGHT(OBJ) / 2) then SETFACT(OBJ, 'edge', HAND); done"
+    until: "SEES_OBJECT(OBJ, PALM) then SETFACT(OBJ, 'edge', HAND); done"
     if-fail: "fail 'the arm did not move'"
     default-end: "ARRIVED(0.003) then fail 'lost sight of {OBJ}'"
 
@@ -260,6 +262,6 @@ plans:
     args: [OBJ, DIR, PALM]
     goal: "sweep back over {OBJ}"
     primitive: "MOVE_TO(FACT(OBJ, 'mid') + (LENGTH(OBJ) / 2 + 0.03) * DIR, 0.05)"
-    until: "SEES('ahead', PALM + 0.02 + HEIGHT(OBJ) / 2) then SETFACT(OBJ, 'mid', (FACT(OBJ, 'edge') + HAND) / 2); FOUND(OBJ, (FACT(OBJ, 'edge') + HAND) / 2); done"
+    until: "SEES_OBJECT(OBJ, PALM) then SETFACT(OBJ, 'mid', (FACT(OBJ, 'edge') + HAND) / 2); FOUND(OBJ, (FACT(OBJ, 'edge') + HAND) / 2); done"
     if-fail: "fail 'the arm did not move'"
     default-end: "ARRIVED(0.003) then fail 'lost sight of {OBJ}'"

@@ -33,6 +33,8 @@ from typing import Protocol
 from runtime.executive.expressions import Value
 from runtime.executive.robot import PROXIMITY_SENSORS, Readings, Vector
 from runtime.executive.tokens import ExpressionError
+from runtime.world import Footprint
+from runtime.world.geometry import box_halves
 
 __all__ = [
     "FUNCTIONS",
@@ -58,6 +60,15 @@ HOLDING_FORCE = 1.0
 #: STALLED: the hand moved less than this (m) over the last STALL_WINDOW seconds.
 STALL_DISTANCE = 0.001
 STALL_WINDOW = 0.25
+
+#: The Panda hand seen from above, metres: half its length along the jaws, half its width.
+PALM_HALF_LENGTH, PALM_HALF_WIDTH = 0.1, 0.03
+#: The widest box the jaws can take (they open 0.08 m), metres.
+MAX_GRASP_SPAN = 0.065
+#: A scan passes this far above the highest known object near it, metres.
+SCAN_CLEARANCE = 0.02
+#: What the ahead ray sees within this distance of another known object's box may be that one.
+OTHER_MARGIN = 0.015
 
 #: How facts are spelt for the world model: (subject, attribute).
 LOCATION, ON, LAST_SEEN = "location", "on", "last_seen"
@@ -105,6 +116,8 @@ class WorldView(Protocol):
     def surface_box(self, surface: str) -> object: ...
     def on(self, obj: str) -> str | None: ...
     def get(self, subject: str, attribute: str) -> object: ...
+    def objects(self) -> list[str]: ...
+    def footprint(self, obj: str) -> object: ...
 
 
 @dataclass
@@ -293,6 +306,86 @@ def _last_seen(s: Situation, args: tuple) -> Value:
     return _top_centre(s.model(), surface)
 
 
+def _other_near(s: Situation, args: tuple) -> bool:
+    """Whether (x, y) of p lies within r of the box of a known object other than o: what a
+    proximity ray sees there may be that object (a scan must not take it for o)."""
+    obj, point = _text(args[0], "OTHER_NEAR's object"), _vector(args[1], "OTHER_NEAR's point")
+    margin, world = _float(args[2]), s.model()
+    for other in world.objects():
+        box = world.footprint(other) if other != obj else None
+        if box is None:
+            continue
+        dx, dy = point[0] - box.x, point[1] - box.y  # type: ignore[attr-defined]
+        c, n = math.cos(box.yaw), math.sin(box.yaw)  # type: ignore[attr-defined]
+        u, v = abs(dx * c + dy * n), abs(-dx * n + dy * c)
+        if u <= box.half_u + margin and v <= box.half_v + margin:  # type: ignore[attr-defined]
+            return True
+    return False
+
+
+def _grasp_choice(s: Situation, obj: str) -> tuple[float, float]:
+    """The hand yaw to grasp ``obj`` with and the box's extent across the jaws then.
+
+    Across the width (hand yaw = object yaw) unless the hand's shadow seen from above (the
+    palm, :data:`PALM_HALF_LENGTH` along the jaws, :data:`PALM_HALF_WIDTH` across) would meet
+    a neighbour standing higher than the grasp point and the length fits the jaws: then
+    across the length (yaw + pi/2). Yaws are folded into (-pi/2, pi/2] (the jaws are
+    symmetric).
+    """
+    world = s.model()
+    where = world.location(obj)
+    if where is None:
+        raise MissingFact("LOCATION", (obj,), (obj, LOCATION))
+    yaw, pose = world.orientation(obj)
+    half_u, half_v, _ = box_halves((world.length(obj), world.width(obj), world.depth(obj)), pose)
+    across = [(yaw, 2 * half_v)]  # at hand yaw = object yaw the jaws close along v
+    if 2 * half_u <= MAX_GRASP_SPAN:
+        across.append((yaw + math.pi / 2, 2 * half_u))
+    grasp_z = where[2] + _grip(s, (obj,))
+
+    def clearance(hand_yaw: float) -> float:
+        shadow = Footprint(where[0], where[1], PALM_HALF_WIDTH, PALM_HALF_LENGTH, hand_yaw)
+        worst = math.inf
+        for other in world.objects():
+            box = world.footprint(other) if other != obj else None
+            top = None if box is None else world.location(other)[2] + _height(world, other) / 2
+            if box is not None and top > grasp_z:  # type: ignore[operator]
+                gaps = [g for g in (0.0, 0.01, 0.02, 0.04) if not shadow.overlaps(box, g)]
+                worst = min(worst, max(gaps, default=-1.0))
+        return worst
+
+    best = max(across, key=lambda choice: (clearance(choice[0]), choice is across[0]))
+    folded = math.remainder(best[0], math.pi)
+    return (math.pi / 2 if folded <= -math.pi / 2 + 1e-12 else folded), best[1]
+
+
+def _scan_height(s: Situation, args: tuple) -> float:
+    """Above the surface: clear of o and of every known object near the scanned square."""
+    obj, centre = _text(args[0], "SCAN_HEIGHT's object"), _vector(args[1], "SCAN_HEIGHT's centre")
+    reach, world = _float(args[2]) + PALM_HALF_LENGTH, s.model()
+    highest = _height(world, obj)
+    surface, top = _surface_under(world, centre)
+    for other in world.objects():
+        where = world.location(other) if other != obj else None
+        if where is not None and max(abs(where[0] - centre[0]), abs(where[1] - centre[1])) <= reach:
+            highest = max(highest, where[2] + _height(world, other) / 2 - top)
+    return highest + SCAN_CLEARANCE
+
+
+def _sees_object(s: Situation, args: tuple) -> bool:
+    """The ahead ray meets something higher than half of o's height above o's surface, and
+    no other known object stands there (it may be o)."""
+    obj, palm = _text(args[0], "SEES_OBJECT's object"), _float(args[1])
+    readings, world = s.sensors(), s.model()
+    surface = world.on(obj)
+    if surface is None:
+        raise ExpressionError(f"SEES_OBJECT: {obj} is on no surface")
+    height_above = readings.hand[2] - world.surface_top(surface)
+    if not readings.sees("ahead", palm + height_above - _height(world, obj) / 2):
+        return False
+    return not _other_near(s, (obj, readings.hand, OTHER_MARGIN))
+
+
 def _under(world: WorldView, surface: str, point: Vector) -> bool:
     box = world.surface_box(surface)
     centre, size = box.center, box.size  # type: ignore[attr-defined]
@@ -337,6 +430,18 @@ _TABLE: list[Function] = [
     Function("FACT", 2, "world", "a stored fact: attribute a of subject s, or NONE",
              lambda s, a: _fact(s.model().get(_text(a[0], "FACT's subject"),
                                               _text(a[1], "FACT's attribute")))),
+    Function("GRASP_YAW", 1, "world", "hand yaw to grasp o: across its width, or its length "
+             "when a neighbour is in the palm's way", lambda s, a: _grasp_choice(
+                 s, _text(a[0], "GRASP_YAW's object"))[0]),
+    Function("GRASP_SPAN", 1, "world", "o's extent across the jaws at GRASP_YAW",
+             lambda s, a: _grasp_choice(s, _text(a[0], "GRASP_SPAN's object"))[1]),
+    Function("SCAN_HEIGHT", 3, "world", "height above the surface to scan for o around c "
+             "(half side h) clear of every known object", _scan_height),
+    Function("SEES_OBJECT", 2, "sensor", "the ahead ray (palm p m above the grasp point) meets "
+             "something higher than half o's height, where no other known object is",
+             _sees_object),
+    Function("OTHER_NEAR", 3, "world", "whether a known object other than o has its box "
+             "within r of p (seen from above)", _other_near),
     Function("HELD", 0, "world", "the object the model believes is in the hand, or NONE",
              lambda s, a: s.model().held()),
     Function("SURFACE_TOP", 1, "world", "height of a surface's top, m",
@@ -395,6 +500,10 @@ _TABLE: list[Function] = [
     Function("Z", 1, "vector", "z of a point", lambda s, a: _vector(a[0], "Z's point")[2]),
     Function("SCAN_PATH", 4, "vector", "a raster of lines `step` apart over the square of "
              "half side `half` around c, at height h above c", lambda s, a: _scan(*a)),
+    Function("MIN", 2, "vector", "the smaller of two numbers",
+             lambda s, a: min(_float(a[0]), _float(a[1]))),
+    Function("MAX", 2, "vector", "the larger of two numbers",
+             lambda s, a: max(_float(a[0]), _float(a[1]))),
     Function("ABS", 1, "vector", "absolute value of a number", lambda s, a: abs(_float(a[0]))),
     Function("UNIT", 1, "vector", "the vector scaled to length 1",
              lambda s, a: _unit(_vector(a[0], "UNIT's vector"))),
