@@ -62,7 +62,13 @@ def build_parser() -> argparse.ArgumentParser:
     """
     import argparse
 
-    from compiler.cli import model_commands, ontology_commands, simulate_commands, solve_commands
+    from compiler.cli import (
+        do_commands,
+        model_commands,
+        ontology_commands,
+        simulate_commands,
+        solve_commands,
+    )
 
     parser = argparse.ArgumentParser(
         prog="pomdpc",
@@ -71,7 +77,13 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     subparsers.required = True
     # in help order
-    for group in (model_commands, solve_commands, simulate_commands, ontology_commands):
+    for group in (
+        model_commands,
+        solve_commands,
+        simulate_commands,
+        do_commands,
+        ontology_commands,
+    ):
         group.register(subparsers)
     return parser
 

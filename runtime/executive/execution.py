@@ -167,6 +167,31 @@ class Executive:
             self.tick()
         return self.report()
 
+    def give_up(self, reason: str) -> Report:
+        """End a running task as failed: ``reason`` traced from the node now running to the top.
+
+        For the caller's own limits (``pomdpc do --max-seconds``); a corrective plan running
+        at the time is given up first, so the trace passes through it.
+
+        Parameters
+        ----------
+        reason : str
+            Why, e.g. ``"not done after 120 s of robot time"``.
+
+        Returns
+        -------
+        Report
+        """
+        if self.status is not Status.RUNNING or self.net is None:
+            return self.report()
+        if self.child is not None:
+            self.child.give_up(reason)
+            self._tick_child()  # takes the child's failure, traced through its context
+            return self.report()
+        node = self.loop.node if self.loop is not None else self.cursor
+        self._fail(node if node is not None and node.id != 0 else self.net.root, reason)
+        return self.report()
+
     def report(self) -> Report:
         """The task's state now."""
         return Report(self.status, self.shared.steps, self.shared.replans, self.failure,

@@ -16,6 +16,8 @@ folder     command (``FILE`` is the case)
 scenario   ``pomdpc compile FILE -o TMP``
 model      ``pomdpc info FILE`` (``.pomdp``, ``.pomdpx``, ``.npz``)
 policy     ``pomdpc simulate {data}/bad_inputs/policy/valve.pomdp FILE --episodes 1``
+world      ``pomdpc do "Put Rock #12 on the shelf" --world FILE --plan-only``
+plans      ``pomdpc do "Put Rock #12 on the shelf" --plans FILE --plan-only``
 cli        ``pomdpc ARGS`` with ARGS the file's second line (shell words; ``{data}``,
            ``{tmp}`` replaced); the message is matched against the last line of stderr,
            which must end with ``error: MESSAGE``
@@ -40,7 +42,9 @@ DATA = PROJECT / "tests" / "data"
 BAD_INPUTS = DATA / "bad_inputs"
 EXPECTATION = re.compile(r"^(?:#|<!--)\s*error:\s*(?:(\d+)(?::(\d+))?:\s+)?(.*?)\s*(?:-->)?$")
 POLICY_MODEL = BAD_INPUTS / "policy" / "valve.pomdp"
-FOLDERS = ("scenario", "model", "policy", "cli")
+FOLDERS = ("scenario", "model", "policy", "world", "plans", "cli")
+#: The command ``pomdpc do`` plans (world and plan files are read before any simulation).
+DO_COMMAND = "Put Rock #12 on the shelf"
 
 
 def _cases() -> list[Path]:
@@ -79,6 +83,10 @@ def _argv(case: Path, tmp_path: Path) -> list[str]:
         return ["info", str(case)]
     if folder == "policy":
         return ["simulate", str(POLICY_MODEL), str(case), "--episodes", "1"]
+    if folder == "world":
+        return ["do", DO_COMMAND, "--world", str(case), "--plan-only"]
+    if folder == "plans":
+        return ["do", DO_COMMAND, "--plans", str(case), "--plan-only"]
     words = case.read_text(encoding="utf-8").splitlines()[1]
     words = words.replace("{data}", str(DATA)).replace("{tmp}", str(tmp_path))
     return shlex.split(words)

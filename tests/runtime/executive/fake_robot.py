@@ -183,7 +183,7 @@ class FakeRobot:
         self.log.append(primitive)
         self.time = round(self.time + self.period, 9)
         if self.drop_at is not None and self.acts == self.drop_at and self.held is not None:
-            self._drop()
+            self.drop()
         if self.stall_at is not None and self.acts >= self.stall_at:
             return
         p, name = primitive.params, primitive.name
@@ -231,7 +231,8 @@ class FakeRobot:
         self.held = None
         self._settle(box)
 
-    def _drop(self) -> None:
+    def drop(self) -> None:
+        """Knock the held object out of the jaws now (what the sim's knock does)."""
         box = self.boxes[self.held]  # type: ignore[index]
         self.held = None
         self.dropped_at = self.acts

@@ -1,0 +1,68 @@
+"""Seed 003's sample task on the pybullet arm: "Put Rock #12 on the shelf", judged by the truth.
+
+The executive only believes it is done; these tests look at where pybullet says Rock #12 is.
+The benchmark ``benchmarks/executive.py`` runs the same task from 10 random placements (and
+with the fault) and prints the counts; here a few placements keep the suite quick.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pybullet")
+
+from runtime.executive import load_plans  # noqa: E402
+from runtime.sim import Scene, SimRobot  # noqa: E402
+from runtime.system import DropAtStep, run_command  # noqa: E402
+from runtime.world import WorldModel, load_world  # noqa: E402
+from tests.conftest import PROJECT  # noqa: E402
+
+ROCKS = PROJECT / "scenarios" / "worlds" / "rocks.yaml"
+PLANS = load_plans(PROJECT / "building_blocks" / "plans")
+COMMAND = "Put Rock #12 on the shelf"
+
+
+def resting_on(scene: Scene, obj: str, surface: str, tolerance: float = 0.01) -> bool:
+    """Whether pybullet's ``obj`` lies on ``surface``'s top (centre inside it, bottom on it)."""
+    spec = scene.description.surfaces[surface]
+    depth = scene.description.objects[obj].depth
+    (x, y, z), _ = scene.truth(obj)
+    (x0, y0), (x1, y1) = spec.top_low, spec.top_high
+    return x0 <= x <= x1 and y0 <= y <= y1 and abs(z - (spec.top + depth / 2)) < tolerance
+
+
+def _run(seed: int | None, drop_at_step: int | None = None):
+    description = load_world(ROCKS)
+    if seed is not None:
+        description = description.randomized(np.random.default_rng(seed))
+    scene = Scene(description)
+    try:
+        robot = SimRobot(scene)
+        events = None
+        if drop_at_step is not None:
+            rng = np.random.default_rng(seed)
+            robot = DropAtStep(robot, lambda: scene.knock_held_object(rng), drop_at_step)
+            events = robot.on_event
+        outcome = run_command(COMMAND, WorldModel(description), PLANS, robot, events=events)
+        return outcome, resting_on(scene, "Rock #12", "shelf"), robot
+    finally:
+        scene.close()
+
+
+@pytest.mark.parametrize("seed", [None, 4])
+def test_rock_12_ends_on_the_shelf(seed: int | None) -> None:
+    outcome, on_shelf, _ = _run(seed)
+    assert outcome.status == "done", outcome.failure
+    assert on_shelf
+    assert outcome.replans == 0
+
+
+def test_knocked_out_during_carry_it_is_found_picked_up_again_and_shelved() -> None:
+    outcome, on_shelf, robot = _run(None, drop_at_step=3)
+    assert robot.fired_at is not None, "the fault was never injected"
+    carry = [line for line in outcome.trace if "monitor" in line and "HOLDING" in line]
+    assert carry, "the WHILE-HOLDING monitor did not fire"
+    assert outcome.replans >= 1
+    assert outcome.status == "done", outcome.failure
+    assert on_shelf
