@@ -26,6 +26,7 @@ import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 
+from compiler.errors import Location, PomdpcError
 from runtime.executive import (
     Event,
     Executive,
@@ -231,6 +232,12 @@ def run_command(
             question=meaning.question,
             notes=tuple(meaning.notes),
             wall_seconds=time.perf_counter() - began,
+        )
+    if meaning.action not in plans:
+        raise PomdpcError(
+            f"the skeleton plans have no plan {meaning.action!r} for this command",
+            Location("command", 1, 1),
+            f"these plans have {', '.join(sorted(plans.plans))}; give --plans a file that has it",
         )
     executive = Executive(plans, world, robot, events=events)
     executive.start(meaning.action, **meaning.args)

@@ -1,0 +1,16 @@
+# error: 8:9: unknown plan 'CARY' (did you mean 'CARRY'?)
+plans:
+  PUT:
+    args: [OBJ, DEST, TARGET]
+    goal: "PUT {OBJ} ON {DEST}"
+    subplans:
+      - PICKUP(OBJ)
+      - CARY(OBJ, TARGET)
+  PICKUP:
+    args: [OBJ]
+    primitive: CLOSE_JAWS(0.05, 20)
+    until: JAW_FORCE > 5 then done
+  CARRY:
+    args: [OBJ, TARGET]
+    primitive: MOVE_TO(TARGET, 0.2)
+    until: AT(TARGET, 0.005) then done
