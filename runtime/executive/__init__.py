@@ -38,11 +38,10 @@ from runtime.executive.net import Node, ProceduralNet
 from runtime.executive.planner import Planner
 from runtime.executive.plans import Plan, PlanError, PlanLibrary, load_plans, parse_plans
 from runtime.executive.robot import PRIMITIVES, Primitive, Readings, Robot
-from runtime.executive.vocabulary import FUNCTIONS, LIFT_LIMIT
+from runtime.executive.vocabulary import FUNCTIONS
 
 __all__ = [
     "FUNCTIONS",
-    "LIFT_LIMIT",
     "MAX_REPLANS",
     "MAX_RETRIES",
     "PRIMITIVES",

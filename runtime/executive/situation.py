@@ -22,13 +22,11 @@ from runtime.executive.robot import Readings, Vector
 from runtime.executive.tokens import ExpressionError
 
 __all__ = [
-    "HAND", "HELD", "HOLDING_FORCE", "LAST_SEEN", "LIFT_LIMIT", "LOCATION", "MAX_GRASP_SPAN",
+    "HAND", "HELD", "HOLDING_FORCE", "LAST_SEEN", "LOCATION", "MAX_GRASP_SPAN",
     "ON", "OTHER_MARGIN", "PALM_HALF_LENGTH", "PALM_HALF_WIDTH", "SCAN_CLEARANCE",
     "STALL_DISTANCE", "STALL_WINDOW", "TABLE", "Fact", "MissingFact", "Situation", "WorldView",
 ]  # fmt: skip
 
-#: Heavier objects (kg) are pushed, not lifted (HEAVY).
-LIFT_LIMIT = 1.5
 #: HOLDING needs at least this inward jaw force (N).
 HOLDING_FORCE = 1.0
 #: STALLED: the hand moved less than this (m) over the last STALL_WINDOW seconds.
@@ -73,6 +71,7 @@ class WorldView(Protocol):
 
     def location(self, obj: str) -> Vector | None: ...
     def weight(self, obj: str) -> float: ...
+    def lift_limit(self) -> float: ...
     def length(self, obj: str) -> float: ...
     def width(self, obj: str) -> float: ...
     def depth(self, obj: str) -> float: ...

@@ -36,7 +36,6 @@ from runtime.executive.situation import (
     HELD,
     HOLDING_FORCE,
     LAST_SEEN,
-    LIFT_LIMIT,
     LOCATION,
     ON,
     STALL_DISTANCE,
@@ -49,7 +48,7 @@ from runtime.executive.situation import (
 )
 
 __all__ = [
-    "FUNCTIONS", "HAND", "HELD", "HOLDING_FORCE", "LAST_SEEN", "LIFT_LIMIT", "LOCATION", "ON",
+    "FUNCTIONS", "HAND", "HELD", "HOLDING_FORCE", "LAST_SEEN", "LOCATION", "ON",
     "STALL_DISTANCE", "STALL_WINDOW", "Fact", "Function", "MissingFact", "Situation",
     "WorldView", "holding",
 ]  # fmt: skip
@@ -76,8 +75,9 @@ _TABLE: list[Function] = [
              lambda s, a: s.model().location(fn.as_name(a[0], "KNOWN's object")) is not None),
     Function("WEIGHT", 1, "world", "the object's weight, kg",
              lambda s, a: float(s.model().weight(fn.as_name(a[0], "WEIGHT's object")))),
-    Function("HEAVY", 1, "world", f"weight above the lift limit ({LIFT_LIMIT} kg): push it",
-             lambda s, a: s.model().weight(fn.as_name(a[0], "HEAVY's object")) > LIFT_LIMIT),
+    Function("HEAVY", 1, "world", "weight above the arm's lift limit (arm.lift_limit): push it",
+             lambda s, a: s.model().weight(fn.as_name(a[0], "HEAVY's object"))
+             > s.model().lift_limit()),
     Function("LENGTH", 1, "world", "longest side of the object's box, m",
              lambda s, a: float(s.model().length(fn.as_name(a[0], "LENGTH's object")))),
     Function("WIDTH", 1, "world", "middle side of the object's box, m",

@@ -36,8 +36,6 @@ from collections.abc import Iterable
 
 #: Steepness of relative size: a linear size 25 % above the reference is big to 0.8.
 SIZE_STEEPNESS = 6.0
-#: The lift limit of the arm (kg): objects heavier than this are pushed (rocks.yaml: ~1.5 kg).
-LIFT_LIMIT = 1.5
 #: "heavy" is 0.5 at this fraction of the lift limit.
 HEAVY_HALF = 0.5
 #: Gap between boxes (m) at which "near" is 0.5.
@@ -92,12 +90,12 @@ def mu_small(size: float, reference: float) -> float:
     return 1.0 - mu_big(size, reference)
 
 
-def mu_heavy(weight: float, lift_limit: float = LIFT_LIMIT) -> float:
+def mu_heavy(weight: float, lift_limit: float) -> float:
     """Degree to which ``weight`` (kg) is heavy for an arm lifting up to ``lift_limit``.
 
     Examples
     --------
-    >>> [round(mu_heavy(w), 2) for w in (0.1, 0.75, 1.5, 3.0)]
+    >>> [round(mu_heavy(w, lift_limit=1.5), 2) for w in (0.1, 0.75, 1.5, 3.0)]
     [0.0, 0.5, 0.94, 1.0]
     """
     if weight <= 0:
@@ -105,7 +103,7 @@ def mu_heavy(weight: float, lift_limit: float = LIFT_LIMIT) -> float:
     return 1.0 / (1.0 + (HEAVY_HALF * lift_limit / weight) ** 4)
 
 
-def mu_light(weight: float, lift_limit: float = LIFT_LIMIT) -> float:
+def mu_light(weight: float, lift_limit: float) -> float:
     """The complement of :func:`mu_heavy`."""
     return 1.0 - mu_heavy(weight, lift_limit)
 

@@ -123,7 +123,8 @@ def adjective_degree(scene: Scene, adjective: str, thing: Thing, peers: Sequence
         if thing.is_surface:
             return 1.0 if adjective == "HEAVY" else 0.0
         weight = scene.world.weight(thing.name)
-        return mu_heavy(weight) if adjective == "HEAVY" else mu_light(weight)
+        limit = scene.world.lift_limit()
+        return mu_heavy(weight, limit) if adjective == "HEAVY" else mu_light(weight, limit)
     if adjective in ("LEFT", "RIGHT", "FRONT", "BACK", "NEAR", "FAR"):
         if thing.box is None:
             return UNKNOWN

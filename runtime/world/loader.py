@@ -40,7 +40,7 @@ from runtime.world.specs import (
 )
 
 TOP_KEYS = ("world", "arm", "workspace", "surfaces", "objects", "placement")
-ARM_KEYS = ("base", "reach", "shoulder")
+ARM_KEYS = ("base", "reach", "shoulder", "lift_limit")
 WORKSPACE_KEYS = ("min", "max", "cell")
 SURFACE_KEYS = ("kind", "center", "size")
 OBJECT_KEYS = (
@@ -169,7 +169,12 @@ def _arm(node: YamlNode) -> ArmSpec:
     base = _vector(node["base"], 3, "the arm's base")
     reach = node["reach"].as_number("the arm's reach", positive=True)
     shoulder = _vector(node["shoulder"], 3, "the arm's shoulder") if "shoulder" in node else base
-    return ArmSpec(base, reach, shoulder)  # type: ignore[arg-type]
+    lift_limit = (
+        node["lift_limit"].as_number("the arm's lift limit", positive=True)
+        if "lift_limit" in node
+        else ArmSpec.lift_limit
+    )
+    return ArmSpec(base, reach, shoulder, lift_limit)  # type: ignore[arg-type]
 
 
 def _workspace(node: YamlNode) -> WorkspaceSpec:

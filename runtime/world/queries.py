@@ -161,6 +161,10 @@ class WorldQueries:
         """WEIGHT, kilograms: whether to lift or to push."""
         return float(self.get(self._object(obj), "weight"))  # type: ignore[arg-type]
 
+    def lift_limit(self) -> float:
+        """The heaviest object the arm lifts, kilograms (the world file's ``arm.lift_limit``)."""
+        return self._base.description.arm.lift_limit
+
     def balance(self, obj: str) -> str:
         """BALANCE: "even" or "uneven" (problems of weight distribution)."""
         return str(self.get(self._object(obj), "balance"))

@@ -44,11 +44,15 @@ class ArmSpec:
         Largest distance from ``shoulder`` the hand can reach.
     shoulder : Vector
         The point reach is measured from.
+    lift_limit : float
+        Heaviest object the arm lifts, kilograms: heavier ones are pushed (``HEAVY``, the
+        executive's PUT plan; "heavy" in the command language is graded against it).
     """
 
     base: Vector
     reach: float
     shoulder: Vector
+    lift_limit: float = 1.5
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ arm:                                  # a Franka Panda
   base: [0.0, 0.0, 0.625]             # where its base stands
   reach: 0.85                         # ARM-REACH: the hand reaches this far from the shoulder
   shoulder: [0.0, 0.0, 0.958]         # the point reach is measured from (default: base)
+  lift_limit: 1.5                     # kg: heavier objects are pushed, not lifted (default 1.5)
 
 workspace:                            # the tessellated space of seed 003, 5.2 (Figure 19)
   min: [-0.2, -0.8, 0.605]            # one corner; z starts one cube below the table top,
@@ -88,7 +89,7 @@ objects:
     weight: 0.20
     breakable: true
     color: white
-  heavy block:                          # too heavy to lift (the lift limit is about 1.5 kg):
+  heavy block:                          # too heavy to lift (over the arm's lift_limit):
     class: block                        #   it is pushed, not carried
     size: [0.10, 0.10, 0.08]
     on: table

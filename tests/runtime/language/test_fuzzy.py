@@ -19,8 +19,8 @@ GRID = np.linspace(0.01, 3.0, 300)
     [
         (lambda s: fuzzy.mu_big(s, 1.0), True),
         (lambda s: fuzzy.mu_small(s, 1.0), False),
-        (fuzzy.mu_heavy, True),
-        (fuzzy.mu_light, False),
+        (lambda w: fuzzy.mu_heavy(w, 1.5), True),
+        (lambda w: fuzzy.mu_light(w, 1.5), False),
         (fuzzy.mu_near, False),
         (fuzzy.mu_far, True),
         (lambda x: fuzzy.mu_position(x, 1.0), True),
@@ -39,8 +39,8 @@ def test_anchor_points() -> None:
     assert fuzzy.mu_big(1.25, 1.0) == pytest.approx(0.79, abs=0.01)
     assert fuzzy.mu_near(0.0) == 1.0
     assert fuzzy.mu_near(fuzzy.NEAR_HALF) == pytest.approx(0.5)
-    assert fuzzy.mu_heavy(fuzzy.LIFT_LIMIT / 2) == pytest.approx(0.5)
-    assert fuzzy.mu_heavy(fuzzy.LIFT_LIMIT) > 0.9
+    assert fuzzy.mu_heavy(0.75, lift_limit=1.5) == pytest.approx(0.5)
+    assert fuzzy.mu_heavy(1.5, lift_limit=1.5) > 0.9
     assert fuzzy.mu_on(0.0, 0.0) == 1.0
 
 
