@@ -162,7 +162,8 @@ plans:
     args: [OBJ]
     goal: "let go of {OBJ}"
     primitive: OPEN_JAWS(0.05)
-    until: "NOT HOLDING then CLEARHELD(); SETLOC(OBJ, ABOVE(HAND, -GRIP(OBJ))); done"
+    # open clear of the object before the hand rises, or a finger may drag it along
+    until: "NOT HOLDING AND GAP >= MIN(GRASP_SPAN(OBJ) + 0.015, 0.078) then CLEARHELD(); SETLOC(OBJ, ABOVE(HAND, -GRIP(OBJ))); done"
     default-end: "ELAPSED > 4 then fail 'the jaws did not let go of {OBJ}'"
 
   RETRACT:

@@ -14,7 +14,8 @@ TARGET)               centre it goes to                   PICKUP OBJ unless OBJ 
 PICKUP(OBJ)           the object                          PUTDOWN of another held object
 PUTDOWN(OBJ, DEST,    the held object, where it goes      (OBJ must be in the hand: otherwise a
 TARGET)               (default: the surface under it)     PUTDOWN with a place is a PUT)
-PUSH(OBJ, TARGET)     the object, where it slides to      PUTDOWN of a held object
+PUSH(OBJ, DEST,        the object, the surface it slides   PUTDOWN of a held object
+TARGET)               on, the box centre it slides to
 ====================  ==================================  =========================================
 
 A heavy object stays a PUT: the executive's plans choose PUSH or TRANSFER (seed 003, 3.4).
@@ -144,8 +145,6 @@ class _Interpreter:
         if verb == "PUT" and held != obj:
             inferred.append(f"PICKUP {obj}")
         args: dict[str, object] = {"OBJ": obj, "DEST": dest, "TARGET": target}
-        if verb == "PUSH":
-            args = {"OBJ": obj, "TARGET": target}
         return Understood(verb, args, tuple(inferred), f"{verb} {obj} {words}", command.notes)
 
 

@@ -6,6 +6,7 @@ import pytest
 
 from compiler.errors import PomdpcError
 from runtime.executive import PrimitiveStarted, load_plans
+from runtime.language import Understood, understand
 from runtime.system import DropAtStep, run_command
 from runtime.world import WorldModel, load_world
 from tests.conftest import PROJECT
@@ -86,3 +87,19 @@ def test_robot_time_runs_out_as_a_traced_failure() -> None:
     assert outcome.status == "failed"
     assert "not done after 0.5 s of robot time" in outcome.failure
     assert outcome.failure.endswith("while PUT Rock #12 ON shelf")
+
+
+def test_every_action_the_language_gives_is_a_plan_with_those_arguments() -> None:
+    """The language's verbs and the plans' signatures must agree, or a command cannot start."""
+    world, _ = _setup()
+    commands = [
+        "Put Rock #12 on the shelf",
+        "pick up the big rock",
+        "push the heavy block to the left",
+        "PUT THE BIG BAR AT THE CENTER OF THE VEHICLE",
+    ]
+    for text in commands:
+        meaning = understand(text, world)
+        assert isinstance(meaning, Understood), text
+        plan = PLANS[meaning.action]
+        assert set(meaning.args) <= set(plan.args), (text, meaning.args, plan.args)

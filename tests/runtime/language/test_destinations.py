@@ -82,7 +82,8 @@ def test_directional_destinations_are_seen_from_the_robot(
 def test_push_to_the_left_moves_along_plus_y(world: WorldModel) -> None:
     answer = _put("push the heavy block to the left", world)
     assert answer.action == "PUSH"
-    assert set(answer.args) == {"OBJ", "TARGET"}
+    assert set(answer.args) == {"OBJ", "DEST", "TARGET"}  # the plans' PUSH(OBJ, DEST, TARGET)
+    assert answer.args["DEST"] == "table"
     x, y, z = answer.args["TARGET"]
     x0, y0, z0 = world.location("heavy block")
     assert (x, z) == pytest.approx((x0, z0)) and y > y0
