@@ -78,6 +78,8 @@ RATE_SUBSTEPS = (1, 4)
 DROP_AT_STEP = 3
 #: How far (m) the box's bottom may be from the top it rests on and still count as resting.
 REST_TOLERANCE = 0.01
+#: How the executive's trace shows a failed WHILE HOLDING monitor.
+MONITOR = "exit monitor: HOLDING"
 
 Table = list[dict[str, object]]
 
@@ -339,6 +341,12 @@ def placement_row(
             "fault": fault,
             "status": outcome.status,
             "knocked": robot.fired_at is not None if isinstance(robot, DropAtStep) else None,
+            # the trace line of a WHILE HOLDING monitor that failed, e.g. "13 TRAVEL exit
+            # monitor: HOLDING if-fail ...": where the fault was noticed
+            "monitor": next(
+                (line.strip().split(" exit ")[0] for line in outcome.trace if MONITOR in line),
+                None,
+            ),
             "steps": outcome.steps,
             "replans": outcome.replans,
             "robot_s": outcome.robot_seconds,
@@ -424,6 +432,7 @@ PLACEMENT_COLUMNS = (
     ("fault", "fault", ""),
     ("knocked", "knocked", ""),
     ("status", "status", ""),
+    ("HOLDING monitor at", "monitor", ""),
     ("steps", "steps", "d"),
     ("replans", "replans", "d"),
     ("robot s", "robot_s", ".2f"),
@@ -492,13 +501,15 @@ def main(argv: list[str] | None = None) -> int:
         summary = (
             f"done with {OBJECT} on the {SURFACE} (pybullet's truth): "
             f"{counts['without_fault']} without the fault, {counts['with_fault']} with it "
-            f"(knocked out during CARRY in {counts['fault_injected']})"
+            f"(the rock knocked out in {counts['fault_injected']})"
         )
         show(
             f"{COMMAND!r} from {args.placements} random placements",
             "\n\n".join([markdown(PLACEMENT_COLUMNS, rows), summary, *failures]),
         )
     result["load_average_after"] = list(os.getloadavg())
+    if not args.json:
+        print("\n# load average at the end: " + " ".join(f"{v:.2f}" for v in os.getloadavg()))
     if args.json:
         print(json.dumps(result, indent=2))
     return 0
