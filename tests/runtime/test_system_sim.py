@@ -66,3 +66,21 @@ def test_knocked_out_during_carry_it_is_found_picked_up_again_and_shelved() -> N
     assert outcome.replans >= 1
     assert outcome.status == "done", outcome.failure
     assert on_shelf
+
+
+def test_an_unknown_location_is_surveyed_during_planning(tmp_path) -> None:
+    """Plan-time execution (4.5.1): the planner needs LOCATION(Rock #12), which the model lacks."""
+    text = (PROJECT / "scenarios" / "worlds" / "one_rock.yaml").read_text(encoding="utf-8")
+    text = text.replace("    at: [0.55, 0.12]", "    at: unknown\n    true_at: [0.52, 0.08]")
+    path = tmp_path / "unknown_rock.yaml"
+    path.write_text(text, encoding="utf-8")
+    description = load_world(path)
+    assert description.objects["Rock #12"].location is None
+    scene = Scene(description)
+    try:
+        outcome = run_command(COMMAND, WorldModel(description), PLANS, SimRobot(scene))
+        assert any(line.startswith("plan-time execution: LOCATE") for line in outcome.trace)
+        assert outcome.status == "done", outcome.failure
+        assert resting_on(scene, "Rock #12", "shelf")
+    finally:
+        scene.close()
