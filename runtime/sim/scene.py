@@ -260,6 +260,10 @@ class Scene:
     # ----- motors and time ------------------------------------------------------------------
 
     def _send_targets(self) -> None:
+        self._send_arm()
+        self._send_jaws()
+
+    def _send_arm(self) -> None:
         p.setJointMotorControlArray(
             self.arm,
             ARM_JOINTS,
@@ -268,6 +272,8 @@ class Scene:
             forces=list(ARM_FORCES),
             physicsClientId=self.client,
         )
+
+    def _send_jaws(self) -> None:
         p.setJointMotorControlArray(
             self.arm,
             FINGER_JOINTS,
@@ -280,14 +286,7 @@ class Scene:
     def command_arm(self, targets: Sequence[float]) -> None:
         """Set the position targets of the seven arm joints (radians)."""
         self.arm_targets = tuple(float(q) for q in targets)
-        p.setJointMotorControlArray(
-            self.arm,
-            ARM_JOINTS,
-            p.POSITION_CONTROL,
-            targetPositions=list(self.arm_targets),
-            forces=list(ARM_FORCES),
-            physicsClientId=self.client,
-        )
+        self._send_arm()
 
     def command_jaws(self, gap: float, force: float) -> None:
         """Drive the jaws toward ``gap`` metres apart, squeezing with at most ``force`` N.
@@ -297,14 +296,7 @@ class Scene:
         """
         self.gap_target = min(max(float(gap), 0.0), MAX_GAP)
         self.jaw_force_limit = float(force)
-        p.setJointMotorControlArray(
-            self.arm,
-            FINGER_JOINTS,
-            p.POSITION_CONTROL,
-            targetPositions=[self.gap_target / 2] * 2,
-            forces=[self.jaw_force_limit / 2] * 2,
-            physicsClientId=self.client,
-        )
+        self._send_jaws()
 
     def step(self, count: int = 1) -> None:
         """Advance the physics ``count`` steps of 1/240 s."""

@@ -114,13 +114,7 @@ class Tessellation:
         if not (span_i and span_j and span_k):
             empty = np.zeros(0, dtype=np.intp)
             return empty, empty, empty
-        i, j = np.meshgrid(
-            np.arange(span_i.start, span_i.stop),
-            np.arange(span_j.start, span_j.stop),
-            indexing="ij",
-        )
-        xs = self.origin[0] + (i + 0.5) * self.cell
-        ys = self.origin[1] + (j + 0.5) * self.cell
+        i, j, xs, ys = self._columns(span_i, span_j)
         hit = overlaps_many(xs, ys, self.cell / 2, self.cell / 2, 0.0, box)
         columns_i, columns_j = i[hit], j[hit]
         layers = np.arange(span_k.start, span_k.stop)
@@ -129,6 +123,11 @@ class Tessellation:
             np.repeat(columns_j, len(layers)),
             np.tile(layers, len(columns_i)),
         )
+
+    def _columns(self, span_i: range, span_j: range) -> tuple[np.ndarray, ...]:
+        """Every column (i, j) of the two index spans, and the x, y of its centre."""
+        i, j = np.meshgrid(np.asarray(span_i), np.asarray(span_j), indexing="ij")
+        return i, j, self.origin[0] + (i + 0.5) * self.cell, self.origin[1] + (j + 0.5) * self.cell
 
     def columns_near(
         self, start: Vector, end: Vector, radius: float
@@ -148,13 +147,7 @@ class Tessellation:
         reach = radius + self.cell * math.sqrt(2) / 2
         span_i = self._span(min(start[0], end[0]) - reach, max(start[0], end[0]) + reach, 0)
         span_j = self._span(min(start[1], end[1]) - reach, max(start[1], end[1]) + reach, 1)
-        i, j = np.meshgrid(
-            np.arange(span_i.start, span_i.stop),
-            np.arange(span_j.start, span_j.stop),
-            indexing="ij",
-        )
-        xs = self.origin[0] + (i + 0.5) * self.cell
-        ys = self.origin[1] + (j + 0.5) * self.cell
+        i, j, xs, ys = self._columns(span_i, span_j)
         ax, ay = start[0], start[1]
         dx, dy = end[0] - ax, end[1] - ay
         length2 = dx * dx + dy * dy
