@@ -61,6 +61,7 @@ from runtime.executive import (
     parse_plans,
 )
 from runtime.executive.planner import Planner
+from runtime.executive.synthetic import ternary_plans
 from runtime.language import Clarify, understand
 from runtime.sim import Scene, SimRobot
 from runtime.system import DropAtStep, run_command
@@ -85,37 +86,6 @@ Table = list[dict[str, object]]
 
 
 # ----- 1. planning -------------------------------------------------------------------------
-
-
-def generated_plans(nodes: int) -> str:
-    """The plan file of a ternary net of ``nodes`` nodes (see the module docstring).
-
-    Parameters
-    ----------
-    nodes : int
-
-    Returns
-    -------
-    str
-        YAML text for :func:`runtime.executive.parse_plans`.
-
-    Example
-    -------
-    >>> print(generated_plans(4).splitlines()[2])  # doctest: +NORMALIZE_WHITESPACE
-      P1: {args: [OBJ], subplans: [{if: HEAVY(OBJ), then: [P2(OBJ)], else: [P2(OBJ)]},
-      P3(OBJ), P4(OBJ)], changes: ["SETLOC(OBJ, [0.5, 0.1, 0.6475])"]}
-    """
-    lines = ["plans:", "  # generated"]
-    for k in range(1, nodes + 1):
-        sons = [s for s in (3 * k - 1, 3 * k, 3 * k + 1) if s <= nodes]
-        if not sons:
-            lines.append(f"  P{k}: {{args: [OBJ]}}")
-            continue
-        first = f"{{if: HEAVY(OBJ), then: [P{sons[0]}(OBJ)], else: [P{sons[0]}(OBJ)]}}"
-        entries = ", ".join([first, *(f"P{s}(OBJ)" for s in sons[1:])])
-        change = '"SETLOC(OBJ, [0.5, 0.1, 0.6475])"'
-        lines.append(f"  P{k}: {{args: [OBJ], subplans: [{entries}], changes: [{change}]}}")
-    return "\n".join(lines) + "\n"
 
 
 def plan_fully(
@@ -155,7 +125,7 @@ def planning_table(
         ``median_ms``, ``best_us_per_node``, ``median_us_per_node``.
     """
     cases: list[tuple[str, PlanLibrary, str, dict[str, object]]] = [
-        (f"generated, {n} nodes", parse_plans(generated_plans(n)), "P1", {"OBJ": OBJECT})
+        (f"generated, {n} nodes", parse_plans(ternary_plans(n)), "P1", {"OBJ": OBJECT})
         for n in sizes
     ]
     cases.append(
@@ -236,15 +206,6 @@ class TimedRobot:
         self.acts(primitive)
 
 
-def resting_on(scene: Scene, obj: str, surface: str, tolerance: float = REST_TOLERANCE) -> bool:
-    """Whether pybullet's ``obj`` lies on ``surface``'s top (centre inside it, bottom on it)."""
-    spec = scene.description.surfaces[surface]
-    depth = scene.description.objects[obj].depth
-    (x, y, z), _ = scene.truth(obj)
-    (x0, y0), (x1, y1) = spec.top_low, spec.top_high
-    return x0 <= x <= x1 and y0 <= y <= y1 and abs(z - (spec.top + depth / 2)) < tolerance
-
-
 def rate_row(world: WorldDescription, plans: PlanLibrary, substeps: int) -> dict[str, object]:
     """Run the command once on the pybullet arm, ``substeps`` physics steps a tick; time it.
 
@@ -289,7 +250,7 @@ def rate_row(world: WorldDescription, plans: PlanLibrary, substeps: int) -> dict
         return {
             "substeps": substeps,
             "status": report.status.value,
-            "on_shelf": resting_on(scene, OBJECT, SURFACE),
+            "on_shelf": scene.rests_on(OBJECT, SURFACE, REST_TOLERANCE),
             "ticks": ticks,
             "acts": robot.acts.calls,
             "robot_s": robot_seconds,
@@ -351,7 +312,7 @@ def placement_row(
             "replans": outcome.replans,
             "robot_s": outcome.robot_seconds,
             "wall_s": outcome.wall_seconds,
-            "on_shelf": resting_on(scene, OBJECT, SURFACE),
+            "on_shelf": scene.rests_on(OBJECT, SURFACE, REST_TOLERANCE),
             "failure": outcome.failure,
         }
     finally:
@@ -371,7 +332,17 @@ def placement_table(
 
 
 def placement_counts(rows: Table) -> dict[str, str]:
-    """Per fault setting, how many runs ended done with the rock truly on the shelf."""
+    """Per fault setting, how many runs ended done with the rock truly on the shelf.
+
+    A run the executive believes done but whose rock is not there does not count:
+
+    >>> placement_counts([
+    ...     {"fault": False, "status": "done", "on_shelf": True},
+    ...     {"fault": False, "status": "done", "on_shelf": False},
+    ...     {"fault": True, "status": "done", "on_shelf": True, "knocked": True},
+    ...     {"fault": True, "status": "failed", "on_shelf": False, "knocked": False}])
+    {'without_fault': '1/2', 'with_fault': '1/2', 'fault_injected': '1/2'}
+    """
     counts = {}
     for fault, key in ((False, "without_fault"), (True, "with_fault")):
         mine = [row for row in rows if row["fault"] is fault]

@@ -19,6 +19,10 @@
   interrupted tip from its start; at most :data:`MAX_REPLANS` re-plans per task;
 * a branch node chooses the first alternative whose ``when`` holds now (4.6);
 * a failure is traced from the failed node to the root (3.7).
+
+Why this module is long: the Executive is one state machine (planning levels, TOTE ticks,
+child executives for surveys and re-plans, scopes, endings) whose transitions share its
+private state; split across modules they would reach into each other's attributes.
 """
 
 from __future__ import annotations

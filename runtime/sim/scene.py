@@ -359,6 +359,15 @@ class Scene:
         yaw = math.atan2(matrix[3], matrix[0])
         return (float(position[0]), float(position[1]), float(position[2])), yaw
 
+    def rests_on(self, obj: str, surface: str, tolerance: float = 0.01) -> bool:
+        """Whether ``obj`` truly lies on ``surface``'s top: its centre over the top, its
+        bottom on it within ``tolerance`` metres (the judge of a task, not the belief)."""
+        spec = self.description.surfaces[surface]
+        depth = self.description.objects[obj].depth
+        (x, y, z), _ = self.truth(obj)
+        (x0, y0), (x1, y1) = spec.top_low, spec.top_high
+        return x0 <= x <= x1 and y0 <= y <= y1 and abs(z - (spec.top + depth / 2)) < tolerance
+
     def surface_below(self, x: float, y: float, z: float, exclude: str | None = None) -> float:
         """Height of the highest surface top under (x, y) below height ``z`` (0 for the floor)."""
         tops = [

@@ -23,15 +23,6 @@ PLANS = load_plans(PROJECT / "building_blocks" / "plans")
 COMMAND = "Put Rock #12 on the shelf"
 
 
-def resting_on(scene: Scene, obj: str, surface: str, tolerance: float = 0.01) -> bool:
-    """Whether pybullet's ``obj`` lies on ``surface``'s top (centre inside it, bottom on it)."""
-    spec = scene.description.surfaces[surface]
-    depth = scene.description.objects[obj].depth
-    (x, y, z), _ = scene.truth(obj)
-    (x0, y0), (x1, y1) = spec.top_low, spec.top_high
-    return x0 <= x <= x1 and y0 <= y <= y1 and abs(z - (spec.top + depth / 2)) < tolerance
-
-
 def _run(seed: int | None, drop_at_step: int | None = None):
     description = load_world(ROCKS)
     if seed is not None:
@@ -45,7 +36,7 @@ def _run(seed: int | None, drop_at_step: int | None = None):
             robot = DropAtStep(robot, lambda: scene.knock_held_object(rng), drop_at_step)
             events = robot.on_event
         outcome = run_command(COMMAND, WorldModel(description), PLANS, robot, events=events)
-        return outcome, resting_on(scene, "Rock #12", "shelf"), robot
+        return outcome, scene.rests_on("Rock #12", "shelf"), robot
     finally:
         scene.close()
 
@@ -81,6 +72,6 @@ def test_an_unknown_location_is_surveyed_during_planning(tmp_path) -> None:
         outcome = run_command(COMMAND, WorldModel(description), PLANS, SimRobot(scene))
         assert any(line.startswith("plan-time execution: LOCATE") for line in outcome.trace)
         assert outcome.status == "done", outcome.failure
-        assert resting_on(scene, "Rock #12", "shelf")
+        assert scene.rests_on("Rock #12", "shelf")
     finally:
         scene.close()

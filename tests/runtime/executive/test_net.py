@@ -7,6 +7,7 @@ import pytest
 from runtime.executive import ProceduralNet, parse_plans
 from runtime.executive.net import NetError
 from runtime.executive.planner import Planner
+from runtime.executive.synthetic import ternary_plans
 from runtime.world import WorldModel
 from tests.runtime.executive.fake_robot import small_world
 
@@ -168,26 +169,9 @@ def test_forward_planning_names_the_son_only_when_it_is_expanded():
         assert deferred.name == decided and [s.name for s in deferred.sons] == sons
 
 
-def generated_plans(nodes: int) -> str:
-    """A ternary net of ``nodes`` nodes: ``Pk`` has the sons ``P(3k-1)`` .. ``P(3k+1)`` (up to
-    N), the first decided by a condition, each father making a change (as
-    benchmarks/executive.py plans them)."""
-    lines = ["plans:"]
-    for k in range(1, nodes + 1):
-        sons = [s for s in (3 * k - 1, 3 * k, 3 * k + 1) if s <= nodes]
-        if not sons:
-            lines.append(f"  P{k}: {{args: [OBJ]}}")
-            continue
-        first = f"{{if: HEAVY(OBJ), then: [P{sons[0]}(OBJ)], else: [P{sons[0]}(OBJ)]}}"
-        entries = ", ".join([first, *(f"P{s}(OBJ)" for s in sons[1:])])
-        change = '"SETLOC(OBJ, [0.5, 0.1, 0.6475])"'
-        lines.append(f"  P{k}: {{args: [OBJ], subplans: [{entries}], changes: [{change}]}}")
-    return "\n".join(lines) + "\n"
-
-
 def test_generated_nets_of_10_100_1000_nodes():
     for nodes in (10, 100, 1000):
-        planner = Planner(parse_plans(generated_plans(nodes)), WorldModel(small_world()))
+        planner = Planner(parse_plans(ternary_plans(nodes)), WorldModel(small_world()))
         net = planner.command("P1", {"OBJ": "Rock #12"})
         while not net.complete:
             planner.expand_one(net, None)
