@@ -109,7 +109,7 @@ plans:
     goal: "lift {OBJ}"
     primitive: "MOVE_TO(ABOVE(HAND, 0.05), 0.1)"
     until: "ARRIVED(0.005) then done"
-    while: "HOLDING if-fail fail 'the grasp of {OBJ} slipped'"
+    while: "HOLDING if-fail DROPPED(OBJ); plan PICKUP(OBJ)"   # slipped: pick it up again
     if-fail: "fail 'the arm did not lift'"
     default-end: "ELAPSED > 6 then fail 'did not lift {OBJ}'"
 
@@ -154,7 +154,7 @@ plans:
     goal: "lower {OBJ} onto its place"
     primitive: "MOVE_TO(ABOVE(TARGET, GRIP(OBJ)), 0.05)"
     until: "ARRIVED(0.004) then done"
-    while: "HOLDING if-fail fail 'object not sensed between the jaws'"
+    while: "HOLDING if-fail DROPPED(OBJ); plan PICKUP(OBJ)"   # then lower it again
     if-fail: "done"                           # resting on the surface a little early
     default-end: "ELAPSED > 10 then fail 'did not reach the place'"
 

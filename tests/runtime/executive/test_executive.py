@@ -146,13 +146,31 @@ def test_re_plans_are_bounded():
 
 
 def test_failure_message_traced_to_the_top():
-    task = Task(drop_at_held=4)  # the rock falls while it is being lowered onto the shelf
+    acts_at_travel = []
+
+    def record(event: object) -> None:
+        task.record(event)
+        if isinstance(event, PrimitiveStarted) and event.node == "TRAVEL":
+            acts_at_travel.append(task.robot.acts)
+            task.robot.stall_at = task.robot.acts + 3  # the arm stops moving while carrying
+
+    task = Task()
+    task.executive.shared.events = record
     report = task.run()
+    assert acts_at_travel, "TRAVEL never started"
     assert report.status is Status.FAILED
     assert report.failure == (
-        "PLACE failed: object not sensed between the jaws, while PUTDOWN Rock #12 on shelf, "
+        "TRAVEL failed: the arm did not move, while CARRY Rock #12 to shelf, "
         "while TRANSFER Rock #12, while PUT Rock #12 ON shelf"
     )
+
+
+def test_a_drop_while_lowering_onto_the_place_is_picked_up_again():
+    task = Task(drop_at_held=4)  # the rock falls while PLACE lowers it onto the shelf
+    report = task.run()
+    assert task.robot.dropped_at is not None
+    assert report.status is Status.DONE, report.failure
+    assert report.replans == 1 and on_shelf(task.robot)
 
 
 def test_plan_time_execution_locates_an_object_of_unknown_location():
