@@ -3,13 +3,18 @@
 
 Fetch0:
   class: Fetch
-  source: "assumption: fetching a cup costs 3 (time); 10% of the drives back stop in the corridor"
+  comment: >-
+    Fetch a cup once the person asked for one (dialog WishCup): +10 when the cup reaches the
+    hand-over spot, -10 for fetching a cup nobody asked for.
+  source: "seed 002 V (fetching scored by correct and incorrect fulfilment of wishes); the numbers are assumptions: fetching costs 3 (time), 10% of the drives back stop in the corridor, +10 / -10 for a wanted / unwanted cup (a secondary goal, below the delivery's 60 / 40)"
   parameters:
     action: fetch_cup
     condition: {dialog: WishCup}
     cost: 3.0
     glitchProbability: 0.1
     glitchRegion: Corridor
+    reward: 10.0
+    penalty: 10.0
 
 Deliver0:
   class: Deliver

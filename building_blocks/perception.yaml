@@ -25,7 +25,18 @@ SpeechRecognition0:
 SpeechRecognition2:
   inherits: SpeechRecognition0
   comment: The same recogniser for the answers about the destination (asked at the hand-over spot).
-  parameters: {actions: [ask_destination, ask_again]}
+  parameters: {actions: [ask_destination]}
+
+SpeechRecognition3:
+  inherits: SpeechRecognition0
+  comment: >-
+    The destination repeated when the robot asks back (reassurance): the person repeats it
+    slowly, stressing the one word that differs ("the LEFT table"), so the two destinations
+    confuse less than in the first answer.
+  source: "seed 002 V (the robot asks back because it has not sufficiently understood the human); the counts in data/waiter_speech_repeat_confusion.yaml are assumptions"
+  parameters:
+    confusionTable: data/waiter_speech_repeat_confusion.yaml
+    actions: [ask_again]
 
 SpeechRecognition1:
   inherits: SpeechRecognition0

@@ -36,8 +36,9 @@ Interaction:
   parameters:
     action: {type: name, doc: the POMDP action (robot utterance) this block creates}
     cost: {type: number, default: 1.0, doc: annoyance and time cost per use (a whole R row)}
+    costCategory: {type: name, default: other, doc: "reward category of the cost (seed 002 V scores reassurance apart)"}
   ops:
-    - {scope: action, function: add, table: R, actions: $action, params: {value: -$cost}}
+    - {scope: action, function: add, table: R, actions: $action, params: {value: -$cost, category: $costCategory}}
 
 Dialog:
   parent: Interaction
@@ -107,12 +108,22 @@ DestinationRequest:
 Reassurance:
   parent: Interaction
   comment: >-
-    Asking again when unsure (seed 002 IV.E, V): the person repeats the answer, so speech and
-    gesture are observed once more; it costs annoyance, which keeps such questions rare.
+    Asking back when unsure (seed 002 V: "If unsure, the robot may request a destination
+    again"; "Reassurance indicates penalties for asking the interacting person about wishes
+    again, because the robot believes, it has not sufficiently understood the human"). Effect:
+    in the states whose dialog value is a key of `repeats`, the person repeats the answer with
+    repeatProbability and the end state changes by that key's effect (the waiter's person
+    points again, so the gesture, lowered meanwhile by Pointing, is seen once more); the
+    repeated answer is heard through the recogniser the scenario gives the action (the
+    waiter's repeat is clearer than the first answer, SpeechRecognition3), so the belief
+    about the destination sharpens. Its cost is the annoyance of asking again, a whole R row
+    in category `reassurance`: seed 002 IV.E, such information-gain questions "are reduced to
+    a suitable level, but not totally suppressed".
   parameters:
     repeats: {type: table, doc: "dialog value -> effect of repeating it, e.g. {DestLeft: {activity: PointLeft}}"}
     repeatProbability: {type: probability, doc: probability that the person repeats}
     cost: {type: number, default: 2.0, doc: annoyance of asking again}
+    costCategory: {type: name, default: reassurance, doc: the reward category of asking again}
   ops:
     - foreach: $repeats
       function: effect
@@ -133,8 +144,11 @@ Navigation:
 Drive:
   parent: Navigation
   comment: >-
-    Drive to the rule's target region. With glitchProbability the drive stops short in
-    glitchRegion (navigation glitches are stochastic, seed 002 V).
+    Drive to the rule's target region (seed 002 IV.A: "a drive action will likely move the
+    robot to another region"). Effect: from the rule's location (and condition) the robot
+    ends in the target region, the other modalities unchanged, except that with
+    glitchProbability it stops short in glitchRegion (navigation glitches are stochastic,
+    seed 002 V). Reward: the time cost, a whole R row (category `other`).
   parameters:
     condition: {type: table, default: {}, doc: extra restriction of the from-states}
     glitchProbability: {type: probability, default: 0.0, doc: chance of stopping short}
@@ -161,14 +175,33 @@ Manipulation:
 Fetch:
   parent: Manipulation
   comment: >-
-    Drive to where the rule's object is stored, grasp it and bring it to the target region.
-    The grasp fails with 1 - object.graspProbability (the robot stays at the store); the
-    drive back stops short with glitchProbability.
+    Fetch the rule's object for an expressed wish (seed 002 V: "When requested, it fetches a
+    cup"). Effect: in the states `condition` selects (the wish was expressed) at the rule's
+    location, the robot drives to where the object is stored, grasps it and brings it to the
+    target region; the grasp fails with 1 - object.graspProbability (the robot stays at the
+    store) and the drive back stops short with glitchProbability. Elsewhere nothing moves.
+    Rewards (seed 002 V scores "correct and incorrect fulfillment of wishes" concerning
+    fetching; category `fetching`): fetching where no wish was expressed loses `penalty` (a
+    whole R row, lifted where `condition` holds at the rule's location); fetching for the
+    wish earns `reward` when the object reaches the target, R(s, a) = reward x
+    graspProbability x (1 - glitchProbability), so a retry after a failure earns only what the
+    failure did not. Besides, the time cost (category `other`).
   parameters:
     condition: {type: table, doc: "when the robot fetches, e.g. {dialog: WishCup}"}
     glitchProbability: {type: probability, default: 0.0, doc: chance of stopping short}
     glitchRegion: {type: name, default: "", doc: where the robot stops short}
+    reward: {type: number, default: 0.0, doc: reward of a fetch that serves the wish (once the object is there)}
+    penalty: {type: number, default: 0.0, doc: cost of fetching where no wish was expressed}
   ops:
+    - {scope: action, if: $penalty, function: add, table: R, actions: $action, params: {value: -$penalty, category: fetching}}
+    - function: add
+      if: $penalty + $reward
+      table: R
+      actions: $action
+      rows: $condition
+      params:
+        value: $penalty + $reward * $object.graspProbability * (1 - $glitchProbability)
+        category: fetching
     - {function: frame, table: T, actions: $action, rows: $condition, params: {effect: {$target.variable: $target.value}}}
     - function: effect
       if: 1 - $object.graspProbability
@@ -188,9 +221,13 @@ Fetch:
 Deliver:
   parent: Manipulation
   comment: >-
-    Bring the held object to the target region and hand it over; the mission goal is a single
-    strong reward where the person asked for this target, a penalty where they asked for
-    another one (seed 002 IV.E: goals as single entries, superimposed on the action costs).
+    Bring the held object to the target region and hand it over (seed 002 V: "The cup is then
+    delivered to the perceived destination"). Effect: in the states whose dialog value is
+    `goal` or one of `wrong` (a destination was given) at the rule's location, the robot ends
+    in the target region and the end state changes by `afterwards`; elsewhere nothing moves.
+    Rewards (category `delivery`; seed 002 IV.E: goals as single entries, superimposed on the
+    action costs): `reward` where the person asked for this target, `-penalty` where they
+    asked for another one; besides, the time cost (category `other`).
   parameters:
     goal: {type: name, doc: dialog value meaning "deliver to this target"}
     wrong: {type: names, doc: dialog values meaning another target}
@@ -208,8 +245,8 @@ Deliver:
       actions: $action
       rows: {dialog: [$goal, $wrong]}
       params: {effect: $afterwards, probability: 1.0}
-    - {function: add, table: R, actions: $action, rows: {dialog: $goal}, params: {value: $reward}}
-    - {function: add, table: R, actions: $action, rows: {dialog: $wrong}, params: {value: -$penalty}}
+    - {function: add, table: R, actions: $action, rows: {dialog: $goal}, params: {value: $reward, category: delivery}}
+    - {function: add, table: R, actions: $action, rows: {dialog: $wrong}, params: {value: -$penalty, category: delivery}}
 
 Perception:
   parent: BuildingBlock

@@ -56,16 +56,19 @@ rules:
   - [Attention0]
   - [Leaving0]
   - [Leaving1]                 # more people leave while the robot fetches
-  # The knowledge base also has [Interruption0] (a second person distracts the first one)
-  # and [Pointing0] (a pointing arm is lowered again); adding them composes by the same
-  # rule, but makes the model markedly slower to solve to a tight bound.
+  - [Pointing0]                # a pointing arm is lowered again: the gesture is seen for
+                               # about two steps, so asking back (ask_again) is worth it
+  # The knowledge base also has [Interruption0] (a second person distracts the first one);
+  # adding it composes by the same rule, but makes the model markedly slower to solve to a
+  # tight bound.
 
   # -- perception: one metric per modality, combined into the product observation model;
   #    a later rule for a modality refines an earlier, general one --
   - [Localisation0]
   - [SpeechSilence0]                  # nobody speaks unless asked ...
   - [SpeechRecognition0, LabRegC]     # ... answers to greeting, offer, goodbye (confusion
-  - [SpeechRecognition2, LabRegB]     #     table), answers about the destination
+  - [SpeechRecognition2, LabRegB]     #     table), answers about the destination,
+  - [SpeechRecognition3, LabRegB]     #     the destination repeated when asked back
   - [OutOfView0]                      # the camera sees the person only ...
   - [ActivityRecognition0, LabRegC]   # ... from the waiting position
   - [ActivityRecognition0, LabRegB]   # ... and from the hand-over spot

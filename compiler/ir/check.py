@@ -29,7 +29,9 @@ typed     1e-5     Foreign hand-typed files whose numbers are printed with few d
 Checks
 ------
 Errors: a row ``T[a][s, :]`` or ``O[a][s', :]`` not summing to 1 (:func:`off_one`; an empty row
-too), a negative or non-finite entry of T or O (:func:`bad_entries`), a non-finite reward, a
+too), a negative or non-finite entry of T or O (:func:`bad_entries`), a non-finite reward,
+reward parts (``Model.reward_parts``, R per category) whose sum is not ``R``
+(:func:`check_reward_parts`, within ``exact`` times ``max(1, |R|)``), a
 ``b0`` that is not a distribution, a discount outside ``(0, 1]``. Warnings: states unreachable
 from ``b0`` (:func:`reachable_states`), observations never emitted from a reachable state,
 discount 1, a label holding in no state. :func:`unrevealed_observed` finds a variable marked
@@ -66,7 +68,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from compiler.errors import Location, ModelFileError, ValidationError
-from compiler.ir.model import Model
+from compiler.ir.model import Model, sum_reward_parts
 
 
 @dataclass(frozen=True)
@@ -198,7 +200,8 @@ class Diagnostic:
     severity : {"error", "warning"}
     code : str
         Machine-readable kind: ``row-sum``, ``negative``, ``non-finite``, ``belief``,
-        ``discount``, ``unreachable``, ``never-emitted``, ``empty-label``, ``truncated``.
+        ``discount``, ``reward-parts``, ``unreachable``, ``never-emitted``, ``empty-label``,
+        ``truncated``.
     message : str
         What is wrong, naming actions, states and observations by name.
     table : str or None
@@ -278,6 +281,7 @@ def check_model(
         for kind, matrix in (("T", model.T[a]), ("O", model.O[a])):
             found += check_rows(model, kind, a, matrix, atol, max_reports, empty_rows)
     found += _check_rewards(model, max_reports)
+    found += check_reward_parts(model)
     found += check_belief(model, atol)
     if not 0.0 < model.discount <= 1.0:
         found.append(
@@ -413,6 +417,57 @@ def _check_rewards(model: Model, max_reports: int) -> list[Diagnostic]:
         for s, a in bad[:max_reports]
     ]
     return out + _truncated(len(bad), max_reports, "non-finite rewards")
+
+
+def check_reward_parts(model: Model) -> list[Diagnostic]:
+    """The error of reward parts (R per category) whose sum is not ``R``.
+
+    The parts are summed as the compiler sums them (:func:`~compiler.ir.model.sum_reward_parts`,
+    in their order), so a compiled model's parts add up to ``R`` bit for bit; other models may
+    differ by float rounding, ``TOLERANCES.exact`` relative to ``max(1, |R|)``.
+
+    Parameters
+    ----------
+    model : Model
+
+    Returns
+    -------
+    list of Diagnostic
+        Empty, or one error (code ``reward-parts``) naming the first entry that is off.
+
+    Examples
+    --------
+    >>> from compiler.ir.examples import tiger
+    >>> m = tiger()
+    >>> m.reward_parts = {"doors": m.R.copy(), "listening": 0 * m.R}
+    >>> check_reward_parts(m)
+    []
+    >>> m.reward_parts["listening"][0, 0] = 5.0
+    >>> print(check_reward_parts(m)[0].message)
+    the reward parts (doors, listening) of state 'tiger-left' under action 'listen' sum to 4, not R = -1; 1 entry is off
+    """  # noqa: E501
+    if not model.reward_parts:
+        return []
+    total = sum_reward_parts(model.reward_parts)
+    scale = np.maximum(1.0, np.abs(model.R))
+    off = ~(np.abs(total - model.R) <= TOLERANCES.exact * scale)  # NaN counts as off
+    if not off.any():
+        return []
+    s, a = (int(i) for i in np.argwhere(off)[0])
+    state, action = model.states.name(s), model.actions.name(a)
+    count = int(off.sum())
+    return [
+        Diagnostic(
+            "error",
+            "reward-parts",
+            f"the reward parts ({', '.join(model.reward_categories)}) of state '{state}' under "
+            f"action '{action}' sum to {total[s, a]:.12g}, not R = {model.R[s, a]:.12g}; "
+            f"{count} {'entry is' if count == 1 else 'entries are'} off",
+            "R",
+            action,
+            state,
+        )
+    ]
 
 
 def check_belief(model: Model, atol: float = TOLERANCES.exact) -> list[Diagnostic]:

@@ -10,8 +10,19 @@ Axis conventions (fixed; every solver, exporter and the runtime relies on them):
   ``sense = "cost"`` so writers can say where it came from. Rewards given per
   ``(s, a, s')`` or ``(s, a, s', o)`` are folded into ``R(s, a)`` with :func:`expected_reward`.
 - ``b0``   : dense ``(|S|,)`` initial belief.
+- ``reward_parts`` : optional ``{category: dense (|S|, |A|)}``, R split by what the reward is
+  for (seed 002 V scores the waiter per category: reassurance, fetching, delivery), so a run
+  can report reward per category. Their sum, taken in the mapping's order by
+  :func:`sum_reward_parts`, is ``R`` (the checker, :mod:`compiler.ir.check`, holds it to the
+  ``exact`` tolerance); compiled scenarios whose reward ops name a category have them (the ops
+  that name none go to :data:`DEFAULT_REWARD_CATEGORY`), every other model has ``None`` and
+  works as before. Exporters write the summed ``R``; ``.npz`` keeps the parts.
 
 A model never holds a dense ``|S| x |S|`` matrix; at 10^5 states only the non-zeros exist.
+
+Why this module is long: the IR and its one lossless file format belong together, and reading
+an ``.npz`` safely (:func:`read_npz`, :func:`describe_content`: what a damaged or foreign file
+is) is most of the length; about half of its lines are docstrings.
 
 Examples
 --------
@@ -28,6 +39,11 @@ Examples
 (2, 2, 2)
 >>> float(m.T[0][0, 1])
 0.1
+>>> parts = {"repair": np.array([[0.0, -5.0], [0.0, -5.0]]),
+...          "damage": np.array([[0.0, 0.0], [-10.0, 0.0]])}
+>>> split = Model(S, A, Z, T, O, R, b0=[0.8, 0.2], discount=0.95, reward_parts=parts)
+>>> bool((sum_reward_parts(split.reward_parts) == split.R).all())
+True
 """
 
 from __future__ import annotations
@@ -37,7 +53,7 @@ import os
 import tokenize
 import zipfile
 import zlib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -71,6 +87,8 @@ NPZ_READ_ERRORS = (
     zipfile.BadZipFile,
     zlib.error,
 )
+#: The category of the reward ops that name none, in a model whose other reward ops do.
+DEFAULT_REWARD_CATEGORY = "other"
 #: The ``format`` field of the JSON header of each kind of pomdpc ``.npz`` file.
 NPZ_KINDS = {"pomdpc-model": "pomdpc model", "pomdpc-policy": "pomdpc policy"}
 
@@ -218,6 +236,9 @@ class Model:
         JSON-ready records of the ops that built the model (written by the compiler).
     metadata : dict
         Free JSON-ready information (source file, reader warnings, ...).
+    reward_parts : mapping str -> array_like, optional
+        R per reward category, each ``(|S|, |A|)``, summing to ``R`` (module docstring);
+        ``None`` (or empty) for a model without categories.
     """
 
     states: FactoredSpace
@@ -233,6 +254,7 @@ class Model:
     name: str = "model"
     provenance: list[dict[str, Any]] = field(default_factory=list)
     metadata: dict[str, Any] = field(default_factory=dict)
+    reward_parts: dict[str, np.ndarray] | None = None
 
     def __post_init__(self) -> None:
         n_s, n_a, n_o = self.states.size, self.actions.size, self.observations.size
@@ -251,6 +273,17 @@ class Model:
         self.labels = {
             str(k): np.asarray(v, dtype=bool).reshape(n_s) for k, v in self.labels.items()
         }
+        if self.reward_parts is not None:
+            parts = {
+                str(k): np.array(v, dtype=np.float64).reshape(n_s, n_a)
+                for k, v in self.reward_parts.items()
+            }
+            self.reward_parts = parts or None
+
+    @property
+    def reward_categories(self) -> list[str]:
+        """The categories of :attr:`reward_parts`, in their order (empty without parts)."""
+        return list(self.reward_parts or {})
 
     # -- sizes -----------------------------------------------------------------------
     @property
@@ -297,6 +330,7 @@ class Model:
             "state_variables": [v.name for v in self.states.variables],
             "observed_variables": self.observed_variables,
             "labels": sorted(self.labels),
+            "reward_categories": self.reward_categories,
         }
 
     # -- equality (used by round-trip tests) -----------------------------------------
@@ -330,6 +364,8 @@ class Model:
         label_names = sorted(self.labels)
         if label_names:
             arrays["labels"] = np.stack([self.labels[k] for k in label_names])
+        for i, category in enumerate(self.reward_categories):
+            arrays[f"R_part{i}"] = self.reward_parts[category]
         header = {
             "format": "pomdpc-model",
             "version": FORMAT_VERSION,
@@ -340,6 +376,7 @@ class Model:
             "actions": self.actions.to_json(),
             "observations": self.observations.to_json(),
             "labels": label_names,
+            "reward_categories": self.reward_categories,
             "provenance": self.provenance,
             "metadata": self.metadata,
         }
@@ -377,6 +414,11 @@ class Model:
         >>> tiger().save(path)
         >>> bool(Model.load(path).allclose(tiger()))
         True
+        >>> split = tiger()
+        >>> split.reward_parts = {"doors": split.R.copy(), "other": 0 * split.R}
+        >>> split.save(path)
+        >>> Model.load(path).reward_categories
+        ['doors', 'other']
         """
         header, data = read_npz(path, "pomdpc-model")
         try:
@@ -404,6 +446,8 @@ class Model:
 
         label_names = header.get("labels", [])
         label_array = data["labels"] if label_names else np.zeros((0, n_s), dtype=bool)
+        categories = header.get("reward_categories", [])
+        parts = {str(c): np.asarray(data[f"R_part{i}"]) for i, c in enumerate(categories)}
         return cls(
             states=states,
             actions=actions,
@@ -418,7 +462,33 @@ class Model:
             name=header.get("name", stem),
             provenance=header.get("provenance", []),
             metadata=header.get("metadata", {}),
+            reward_parts=parts or None,
         )
+
+
+def sum_reward_parts(parts: Mapping[str, np.ndarray]) -> np.ndarray:
+    """The sum of reward parts, in the mapping's order (the one way ``R`` is made of them).
+
+    Parameters
+    ----------
+    parts : mapping str -> ndarray
+        ``{category: (|S|, |A|) rewards}``, not empty.
+
+    Returns
+    -------
+    numpy.ndarray
+        A new array.
+
+    Examples
+    --------
+    >>> sum_reward_parts({"a": np.ones((1, 2)), "b": np.full((1, 2), 2.0)}).tolist()
+    [[3.0, 3.0]]
+    """
+    arrays = iter(parts.values())
+    total = np.array(next(arrays), dtype=np.float64)
+    for part in arrays:
+        total += part
+    return total
 
 
 def expected_reward(

@@ -117,7 +117,8 @@ def apply_ops(
     Returns
     -------
     LowerResult
-        ``T``, ``O`` (CSR per action), ``R`` and the provenance records.
+        ``T``, ``O`` (CSR per action), ``R`` and the provenance records; ``R_parts``, R per
+        reward category, when some op on R names a category (:attr:`Op.category`).
 
     Raises
     ------
@@ -130,11 +131,16 @@ def apply_ops(
     >>> apply_ops(S, [Op("set", "T", rows="a", cols="*", params={"value": 0.5})]).T[0].toarray()
     array([[0.5, 0.5],
            [0. , 1. ]])
+    >>> ops = [Op("add", "R", params={"value": -1.0}),
+    ...        Op("add", "R", rows="b", params={"value": 10.0, "category": "goal"})]
+    >>> {c: part[:, 0].tolist() for c, part in apply_ops(S, ops).R_parts.items()}
+    {'goal': [0.0, 10.0], 'other': [-1.0, -1.0]}
     """
     engine = Engine(
         states,
         actions or FactoredSpace.flat(["act"], "action"),
         observations or FactoredSpace.flat(["none"], "observation"),
+        categories=any(op.table == "R" and op.category is not None for op in ops),
     )
     records = [engine.apply(op, i) for i, op in enumerate(ops)]
     result = engine.result()
@@ -237,7 +243,9 @@ def compile_ops(
     -------
     Model
         With one provenance record per op: the op's fields, ``where`` (``FILE:LINE:COL``),
-        ``applied_to`` (action names), ``entries`` (number of entries written).
+        ``applied_to`` (action names), ``entries`` (number of entries written); with
+        ``reward_parts`` (R per category, summing to R) when some R op names a category,
+        the R ops that name none making up :data:`~compiler.ir.model.DEFAULT_REWARD_CATEGORY`.
 
     Raises
     ------
@@ -278,6 +286,9 @@ def compile_ops(
         name=name,
         provenance=result.provenance,
         metadata=dict(metadata or {}),
+        reward_parts=None
+        if result.R_parts is None
+        else {c: -part if sense == "cost" else part for c, part in result.R_parts.items()},
     )
 
 

@@ -10,6 +10,13 @@ The engine counts the non-zeros it stores and refuses, at the op that passes it,
 ``max_nonzeros`` (:mod:`compiler.ir.limits`); before any op it refuses spaces whose frame
 axiom alone (``|S|`` entries per action) or dense ``R`` (``|S| x |A|``) would pass it.
 
+Reward categories: with ``categories=True`` the engine also keeps R per category, one table
+per (category, action) beside the summed R: a ``set`` or ``add`` on R writes its category's
+part (:attr:`Op.category <compiler.lower.op.Op.category>`, else
+:data:`~compiler.ir.model.DEFAULT_REWARD_CATEGORY`), a ``set`` also clears the footprint in
+the other parts (the entries are now wholly its category's), and ``scale``, ``multiply`` and
+``interpolate`` transform every part alike, so the parts always add up to R.
+
 Examples
 --------
 >>> from compiler.lower.op import Op
@@ -24,6 +31,7 @@ Examples
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -32,10 +40,11 @@ from typing import Any
 import numpy as np
 
 from compiler.ir.limits import LimitError, check_nonzeros
+from compiler.ir.model import DEFAULT_REWARD_CATEGORY, sum_reward_parts
 from compiler.ir.space import FactoredSpace, PatternError
 from compiler.lower.call import OpCall, op_error
 from compiler.lower.functions import FUNCTIONS
-from compiler.lower.op import Op, OpError, check_op
+from compiler.lower.op import CATEGORY_FUNCTIONS, Op, OpError, check_op
 from compiler.lower.table import SparseTable
 
 
@@ -48,15 +57,19 @@ class LowerResult:
     T, O : list of scipy.sparse.csr_matrix
         Per action, ``(|S|, |S|)`` and ``(|S|, |O|)``.
     R : numpy.ndarray
-        ``(|S|, |A|)`` as the ops wrote it (costs when the model's sense is "cost").
+        ``(|S|, |A|)`` as the ops wrote it (costs when the model's sense is "cost"); with
+        categories, the sum of ``R_parts`` (:func:`~compiler.ir.model.sum_reward_parts`).
     provenance : list of dict
         One record per op (see :func:`compile_ops`).
+    R_parts : dict of str to numpy.ndarray, optional
+        R per reward category, in sorted order (only when the engine kept categories).
     """
 
     T: list[Any]
     O: list[Any]
     R: np.ndarray
     provenance: list[dict[str, Any]]
+    R_parts: dict[str, np.ndarray] | None = None
 
 
 #: ``watch(op_index, table, action, written_keys, store)`` called after each op/action.
@@ -73,11 +86,17 @@ class Engine:
         observations: FactoredSpace,
         row_filter: np.ndarray | None = None,
         watch: Watcher | None = None,
+        categories: bool = False,
     ):
         self.states, self.actions, self.observations = states, actions, observations
         self.row_filter = row_filter
         self.watch = watch
         self.tables: dict[tuple[str, int], SparseTable] = {}
+        #: R per category and action (only with ``categories``); they mirror R, so their
+        #: entries are not counted against ``max_nonzeros``.
+        self.parts: dict[str, dict[int, SparseTable]] | None = (
+            {DEFAULT_REWARD_CATEGORY: {}} if categories else None
+        )
         #: Non-zeros stored in all tables (kept up to date by :meth:`table` and :meth:`_apply`).
         self.stored = 0
         # T starts as the identity (one entry per state and action) and R is dense: refuse a
@@ -97,6 +116,14 @@ class Engine:
                 self.tables[key] = SparseTable(n, self.observations.size if name == "O" else 1)
             self.stored += self.tables[key].nnz
         return self.tables[key]
+
+    def part(self, category: str, action: int) -> SparseTable:
+        """The R table of one reward category and action (made empty on first use)."""
+        assert self.parts is not None
+        tables = self.parts.setdefault(category, {})
+        if action not in tables:
+            tables[action] = SparseTable(self.states.size, 1)
+        return tables[action]
 
     def apply(self, op: Op, index: int) -> dict[str, Any]:
         """Check op number ``index`` and apply it to every action it selects; its record.
@@ -143,6 +170,8 @@ class Engine:
                 shared=shared,
             )
             keys = FUNCTIONS[op.function].apply(call)
+            if op.table == "R" and self.parts is not None:
+                self._apply_to_parts(call)
             written += int(np.asarray(keys).size)
             # checked after every action, so growth (an effect doubles a row's entries, a
             # frame over every action) stops within one table's worth past the limit
@@ -159,6 +188,26 @@ class Engine:
         )
         return record
 
+    def _apply_to_parts(self, call: OpCall) -> None:
+        """Apply an R op to the reward categories' parts (see the module docstring)."""
+        assert self.parts is not None
+        op, function = call.op, FUNCTIONS[call.op.function].apply
+        if op.function in CATEGORY_FUNCTIONS:
+            mine = op.category or DEFAULT_REWARD_CATEGORY
+            function(dataclasses.replace(call, store=self.part(mine, call.action)))
+            if op.function == "set":  # the entries are now wholly this category's
+                clear = dataclasses.replace(op, params={"value": 0.0})
+                for category in sorted(self.parts):
+                    if category != mine:
+                        store = self.part(category, call.action)
+                        function(dataclasses.replace(call, op=clear, store=store))
+            return
+        for category in sorted(self.parts):  # scale, multiply, interpolate: linear in R
+            other = functools.partial(self.part, category)
+            function(
+                dataclasses.replace(call, store=self.part(category, call.action), other_table=other)
+            )
+
     def _select(
         self, space: FactoredSpace, pattern: Any, op: Op, index: int, what: str
     ) -> np.ndarray:
@@ -170,16 +219,26 @@ class Engine:
     def result(self) -> LowerResult:
         """The matrices built so far, as CSR; the engine's tables are released."""
         n_a = self.actions.size
-        R = np.zeros((self.states.size, n_a))
-        for a in range(n_a):
-            column = self.table("R", a)
-            R[column.keys, a] = column.values
+        R = self._dense(lambda a: self.table("R", a))
+        parts = None
+        if self.parts is not None:
+            parts = {c: self._dense(functools.partial(self.part, c)) for c in sorted(self.parts)}
+            R = sum_reward_parts(parts)  # equal to the summed R but for float rounding
         return LowerResult(
             T=[self._csr("T", a) for a in range(n_a)],
             O=[self._csr("O", a) for a in range(n_a)],
             R=R,
             provenance=[],
+            R_parts=parts,
         )
+
+    def _dense(self, column_of: Callable[[int], SparseTable]) -> np.ndarray:
+        """A dense ``(|S|, |A|)`` reward array from one sparse column per action."""
+        R = np.zeros((self.states.size, self.actions.size))
+        for a in range(self.actions.size):
+            column = column_of(a)
+            R[column.keys, a] = column.values
+        return R
 
     def _csr(self, name: str, action: int):  # noqa: ANN202 - scipy type
         store = self.table(name, action)

@@ -34,6 +34,11 @@ from compiler.ir.space import WILDCARD, FactoredSpace, Pattern, PatternError
 TABLES = ("T", "O", "R")
 #: ``params`` key of an effect relative to the from-state (see :class:`Op`).
 EFFECT_PARAM = "effect"
+#: ``params`` key naming the reward category of a ``set`` or ``add`` on R (see :class:`Op`).
+CATEGORY_PARAM = "category"
+#: The functions whose R ops may name a category: they write rewards. The others on R
+#: (``scale``, ``multiply``, ``interpolate``) transform every category's part alike.
+CATEGORY_FUNCTIONS = ("set", "add")
 #: Parameters that hold probabilities of T or O under ``set``; ``values`` may be a nested list
 #: of them. Only ops typed in by hand must keep them in [0, 1] (see :func:`check_op`).
 PROBABILITY_PARAMS = ("value", "values", "probability")
@@ -64,11 +69,12 @@ class Signature:
 
 
 _ENTRY_PARAMS = frozenset({"value", "values", EFFECT_PARAM})
+_REWARD_PARAMS = _ENTRY_PARAMS | {CATEGORY_PARAM}
 
 #: Every lower-tier function by name (their implementations: :mod:`compiler.lower.functions`).
 SIGNATURES: dict[str, Signature] = {
-    "set": Signature("TOR", _ENTRY_PARAMS, "overwrite entries"),
-    "add": Signature("TOR", _ENTRY_PARAMS, "add to entries"),
+    "set": Signature("TOR", _REWARD_PARAMS, "overwrite entries"),
+    "add": Signature("TOR", _REWARD_PARAMS, "add to entries"),
     "scale": Signature(
         "TOR", frozenset({"factor", EFFECT_PARAM}), "multiply stored entries by a factor"
     ),
@@ -115,7 +121,11 @@ class Op:
         (frame axiom). ``cols`` then filters the resulting end states.
     params : mapping
         The function's parameters, e.g. ``{"value": 0.8}``, ``{"factor": 0.5}``,
-        ``{"effect": {"dialog": "Greeted"}, "value": 0.8}``.
+        ``{"effect": {"dialog": "Greeted"}, "value": 0.8}``. A ``set`` or ``add`` on R may
+        name the reward's category, ``{"value": 60, "category": "delivery"}``: the compiled
+        model then keeps R per category (``Model.reward_parts``; an ``add`` adds to its
+        category's part, a ``set`` makes the entries wholly its category's, ``scale``,
+        ``multiply`` and ``interpolate`` transform every part alike).
     source : Location, optional
         The scenario ``FILE:LINE:COL`` that produced the op (errors point there).
     origin : mapping
@@ -138,6 +148,18 @@ class Op:
     params: Mapping[str, Any] = field(default_factory=dict)
     source: Location | None = None
     origin: Mapping[str, Any] = field(default_factory=dict)
+
+    @property
+    def category(self) -> str | None:
+        """The reward category the op names (``params["category"]``), or None.
+
+        Examples
+        --------
+        >>> Op("add", "R", params={"value": 60, "category": "delivery"}).category
+        'delivery'
+        """
+        found = self.params.get(CATEGORY_PARAM) if isinstance(self.params, Mapping) else None
+        return None if found is None else str(found)
 
     def __hash__(self) -> int:
         # params and patterns may be dicts: hash the canonical JSON form instead
@@ -239,7 +261,8 @@ def check_op(
     Checked: the function and table are known and go together; ``cols`` is ``"*"`` for R;
     ``params`` is a mapping of the function's parameter names; every number in it is finite;
     an ``effect`` is ``{variable: value | {shift: k}}`` over the column space (states for T,
-    observations for O) and is used on T unless the function is ``effect``. Patterns are
+    observations for O) and is used on T unless the function is ``effect``; a ``category``
+    is a name and only on R. Patterns are
     checked by the spaces when the op selects (they know where in a pattern a name is wrong).
     What a parameter's value means (a shape, a range, an action name) is checked by the
     function that reads it.
@@ -301,6 +324,8 @@ def check_op(
                 ("params", name),
                 at_key=True,
             )
+    if CATEGORY_PARAM in op.params:
+        _check_category(op)
     for name, space in (("metrics", observations), ("factors", states)):
         _check_variable_keys(op.params.get(name), space, ("params", name))
     _check_finite(op.params, ("params",))
@@ -316,6 +341,24 @@ def check_op(
                 at_key=True,
             )
         parse_effect(observations if op.table == "O" else states, op.params[EFFECT_PARAM])
+
+
+def _check_category(op: Op) -> None:
+    """A reward category is a non-empty name, on R only (T and O hold no rewards)."""
+    path: OpPath = ("params", CATEGORY_PARAM)
+    if op.table != "R":
+        raise OpError(
+            f"'category' names what a reward is for; it applies to R only, not {op.table}",
+            path=path,
+            at_key=True,
+        )
+    category = op.params[CATEGORY_PARAM]
+    if not isinstance(category, str) or not category.strip() or category != category.strip():
+        raise OpError(
+            f"a reward category must be a name, not {category!r}",
+            "e.g. category: delivery",
+            path,
+        )
 
 
 def _check_variable_keys(spec: Any, space: FactoredSpace, path: OpPath) -> None:

@@ -5,6 +5,9 @@ module adds what only a layer holding the ops can: which ops wrote a bad row
 (:func:`compiler.lower.trace.row_writers`, replayed exactly). :func:`check_rows` raises the
 first bad row as a :class:`~compiler.errors.ScenarioError` at the line of the first op that
 wrote it; :func:`explain_rows` adds the writers to ``pomdpc validate``'s diagnostics.
+:func:`warn_without_idle` warns when a rule-based scenario has no action made by an Idle block
+(seed 002 IV.A: idling is a distinct action in every scenario); :func:`check_rows` calls it
+once the rows are sound, so every checked compile of a scenario warns.
 
 Examples
 --------
@@ -23,11 +26,12 @@ compiler.errors.ScenarioError: s.yaml:1:1: error: the T row of action 'go' from 
 from __future__ import annotations
 
 import dataclasses
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
 
-from compiler.errors import Location, ScenarioError
+from compiler.errors import Location, PomdpcWarning, ScenarioError
 from compiler.ir.check import (
     MAX_REPORTS,
     TOLERANCES,
@@ -45,6 +49,9 @@ from compiler.lower.trace import TraceStep, row_writers
 
 #: The diagnostics of :mod:`compiler.ir.check` that name one row of T or O.
 ROW_CODES = ("row-sum", "negative", "non-finite")
+#: The ontology class whose blocks create the explicit "do nothing now" action (its op
+#: templates are declared there, so an op of a block of it or of a subclass names it).
+IDLE_CLASS = "Idle"
 
 
 def describe_writers(steps: Sequence[TraceStep]) -> tuple[str, ...]:
@@ -141,6 +148,9 @@ def check_rows(
     Per table (T, then O), a negative or non-finite entry is reported before a row whose
     sum is off 1 (:func:`compiler.ir.check.off_one`); the message counts the other bad rows.
 
+    When every row is sound, a scenario written with rules gets the warning of
+    :func:`warn_without_idle` if none of its blocks is an Idle block.
+
     Parameters
     ----------
     model : Model
@@ -196,6 +206,56 @@ def check_rows(
             hint="fix the values or add a 'normalize' op after them",
             hint_unwritten="add ops for it, or a 'normalize' op",
         )
+    warn_without_idle(ops)
+
+
+def warn_without_idle(ops: Sequence[Op]) -> PomdpcWarning | None:
+    """Warn when ops expanded from rules include none of an Idle block.
+
+    Seed 002 IV.A: "Idleing has to be a distinct action, present in every scenario model, as
+    POMDP decision making always needs an option to choose". A block's ops name the class
+    that declares their template (``origin["template"]["class"]``), so an Idle block, or one
+    of a subclass of Idle, leaves ops naming :data:`IDLE_CLASS`. Scenarios without rules are
+    not checked (their actions come from no block).
+
+    Parameters
+    ----------
+    ops : sequence of Op
+        The expanded scenario's ops.
+
+    Returns
+    -------
+    PomdpcWarning or None
+        The warning issued (through :func:`warnings.warn`), located at the first rule.
+
+    Examples
+    --------
+    >>> rule = {"tier": "upper", "template": {"class": "Dialog"}}
+    >>> op = Op("effect", "T", source=Location("s.yaml", 9, 5), origin=rule)
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     _ = warn_without_idle([op])
+    >>> print(caught[0].message)
+    s.yaml:9:5: warning: no rule makes an idle action (no Idle block): seed 002 IV.A requires one in every scenario, as decision making always needs the option to do nothing (add the rule [Idle0])
+    """  # noqa: E501
+    from_rules = [op for op in ops if op.origin.get("tier") == "upper"]
+    if not from_rules:
+        return None
+    if any(_template_class(op) == IDLE_CLASS for op in from_rules):
+        return None
+    warning = PomdpcWarning(
+        "no rule makes an idle action (no Idle block): seed 002 IV.A requires one in every "
+        "scenario, as decision making always needs the option to do nothing",
+        next((op.source for op in from_rules if op.source is not None), None),
+        "add the rule [Idle0]",
+    )
+    warnings.warn(warning, stacklevel=2)
+    return warning
+
+
+def _template_class(op: Op) -> str | None:
+    template = op.origin.get("template")
+    return template.get("class") if isinstance(template, dict) else None
 
 
 def check_observed(model: Model, locations: dict[str, Location], fallback: Location) -> None:

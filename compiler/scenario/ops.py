@@ -4,7 +4,9 @@ Each ``ops:`` entry maps one to one onto :class:`compiler.lower.build.Op` (``fun
 ``actions``, ``rows``, ``cols``, ``params``); its ``source`` is the entry's ``FILE:LINE:COL``.
 Patterns are checked against the spaces here, at the line that wrote them, so a misspelt
 value is reported with a did-you-mean hint before any matrix is built. A ``rewards:`` entry is
-shorthand for an ``add`` op on ``R`` (rewards superimpose, seed 002 IV.E). The ``rules:`` section
+shorthand for an ``add`` op on ``R`` (rewards superimpose, seed 002 IV.E); its optional
+``category`` (what the reward is for: ``delivery``) becomes the op's ``params.category``, so the
+compiled model keeps R per category. The ``rules:`` section
 is left to the upper tier (:mod:`compiler.upper.expand`, called by :mod:`compiler.pipeline`).
 
 Examples
@@ -27,12 +29,12 @@ import numpy as np
 
 from compiler.errors import ScenarioError
 from compiler.ir.space import SEPARATOR, WILDCARD, FactoredSpace, Pattern, PatternError
-from compiler.lower.op import PROBABILITY_PARAMS, Op, OpError, check_op
+from compiler.lower.op import CATEGORY_PARAM, PROBABILITY_PARAMS, Op, OpError, check_op
 from compiler.scenario.spaces import ScenarioSpaces
 from compiler.yaml_lines import YamlNode, reads_as_number
 
 OP_KEYS = ("function", "table", "actions", "rows", "cols", "params")
-REWARD_KEYS = ("actions", "states", "value")
+REWARD_KEYS = ("actions", "states", "value", "category")
 #: Op parameters that hold a number or a (nested) list of numbers, and the inclusive range a
 #: typed-in one must lie in (``"positive"``: greater than 0). A ``set`` on T or O further keeps
 #: its :data:`~compiler.lower.op.PROBABILITY_PARAMS` in [0, 1].
@@ -283,14 +285,18 @@ def parse_ops(node: YamlNode | None, spaces: ScenarioSpaces) -> list[Op]:
 
 
 def parse_rewards(node: YamlNode | None, spaces: ScenarioSpaces) -> list[Op]:
-    """``rewards:`` entries ``{actions, states, value}`` as ``add`` ops on R, in file order.
+    """``rewards:`` entries ``{actions, states, value, category}`` as ``add`` ops on R, in order.
+
+    ``category`` (optional) names what the reward is for; the compiled model keeps R per
+    category (``Model.reward_parts``), the entries without one under ``other``.
 
     Examples
     --------
     >>> from compiler.yaml_lines import parse_yaml
     >>> S = FactoredSpace.flat(["l", "r"]); A = FactoredSpace.flat(["go"], "action")
-    >>> [op.params for op in parse_rewards(parse_yaml("[{value: -1}]"), ScenarioSpaces(S, A, S))]
-    [{'value': -1.0}]
+    >>> text = "[{value: -1}, {states: r, value: 5, category: goal}]"
+    >>> [op.params for op in parse_rewards(parse_yaml(text), ScenarioSpaces(S, A, S))]
+    [{'value': -1.0}, {'value': 5.0, 'category': 'goal'}]
     """
     if node is None:
         return []
@@ -299,8 +305,15 @@ def parse_rewards(node: YamlNode | None, spaces: ScenarioSpaces) -> list[Op]:
         item.check_keys(REWARD_KEYS, "a reward", required=("value",))
         actions = _optional_pattern(item, "actions", spaces.actions)
         states = _optional_pattern(item, "states", spaces.states)
-        value = item["value"].as_number("reward value")
-        ops.append(Op("add", "R", actions, states, WILDCARD, {"value": value}, item.location, {}))
+        params: dict[str, Any] = {"value": item["value"].as_number("reward value")}
+        if "category" in item:
+            params[CATEGORY_PARAM] = item["category"].as_name("reward category")
+        op = Op("add", "R", actions, states, WILDCARD, params, item.location, {})
+        try:  # the one check of an op (a category must be a name)
+            check_op(op, spaces.states, spaces.observations, typed=True)
+        except OpError as exc:
+            raise _located(item, exc) from None
+        ops.append(op)
     return ops
 
 
