@@ -91,7 +91,14 @@ rules:
           WishMedicine: please bring the medication
           DestRoom12: to room twelve
           DestRoom20: to room twenty
-        actions: [greet, ask_wish, ask_room, ask_again, farewell]
+        actions: [greet, ask_wish, ask_room, farewell]
+    WardSpeechAgain0:
+      inherits: WardSpeech0
+      comment: >-
+        The room repeated when the robot asks back: said slowly, "twelve" and "twenty" are
+        told apart more easily (a sharper phonetic metric).
+      source: "seed 002 V (asking back when unsure); sharpness 8 instead of 4 is an assumption"
+      parameters: {sharpness: 8.0, actions: [ask_again]}
     WardCamera0:
       inherits: ActivityRecognition0
       parameters: {margins: {Passing: {Facing: 1.0}}}
@@ -115,5 +122,6 @@ rules:
     - [Localisation0]
     - [SpeechSilence0]                 # nobody speaks unless asked ...
     - [WardSpeech0, NurseStation]      # ... by the robot at the nurse station
+    - [WardSpeechAgain0, NurseStation] # ... and more clearly when it asks back
     - [OutOfView0]                     # the nurse is seen only ...
     - [WardCamera0, NurseStation]      # ... at the station

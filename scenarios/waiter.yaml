@@ -5,6 +5,11 @@
 # AND a pointing gesture, both easy to confuse), may ask again when unsure (reassurance,
 # with a cost), delivers the cup and returns to wait. It watches whether the person faces it.
 #
+# Scored as seed 002 V scores it, in reward categories kept per category in the compiled
+# model (Model.reward_parts, summing to R): reassurance (asking back costs 2), fetching (+10
+# for the cup the person asked for, -10 for one nobody asked for), delivery (+60 to the right
+# table, -40 to the wrong one) and other (the remaining action costs); docs/ontology.md.
+#
 # 8 navigation x 5 spoken-dialog x 5 human-activity states = 200 states, 11 actions
 # (including an explicit idle), observations mirroring the states per modality. The discount
 # 0.9 keeps the horizon to a few serving cycles, which the point-based solvers need.

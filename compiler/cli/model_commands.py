@@ -194,6 +194,8 @@ def run_info(args: argparse.Namespace) -> int:
     print(f"nnz          T {model.nnz_T}, O {model.nnz_O}")
     if model.labels:
         print(f"labels       {', '.join(sorted(model.labels))}")
+    if model.reward_categories:  # R per category (Model.reward_parts), summing to R
+        print(f"rewards      {', '.join(model.reward_categories)}")
     return 0
 
 

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from compiler.cli import main
-from compiler.errors import ScenarioError
+from compiler.errors import PomdpcWarning, ScenarioError
 from compiler.ir.check import check_model
 from compiler.lower.build import trace_entry
 from compiler.pipeline import compile_file, compile_text
@@ -28,6 +28,7 @@ def test_waiter_compiles_to_200_states_and_11_actions_and_validates(tmp_path, ca
     info = json.loads(capsys.readouterr().out)
     assert (info["states"], info["actions"], info["observations"]) == (200, 11, 200)
     assert info["state_variables"] == ["navigation", "dialog", "activity"]
+    assert info["reward_categories"] == ["delivery", "fetching", "other", "reassurance"]
     assert main(["validate", str(tmp_path / "waiter.npz")]) == 0
 
 
@@ -81,6 +82,14 @@ def test_hospital_is_a_second_scenario_from_the_same_knowledge_base():
     )
     supplied = order.origin["parameters"]["successProbability"]["from"]
     assert supplied == "DestinationRequest0"  # inherited from the waiter's block
+    assert model.reward_categories == ["delivery", "fetching", "other", "reassurance"]
+    end = model.states.index("NurseStation|DestRoom12|Facing")
+    room20 = model.observations.mask({"dialog": "DestRoom20"})
+
+    def confused(action):  # heard "twenty" when the nurse said "twelve"
+        return float(model.O[model.actions.index(action)][end].toarray().ravel()[room20].sum())
+
+    assert confused("ask_again") < confused("ask_room") / 2  # the repeat is clearer
 
 
 def _ops(model):
@@ -215,7 +224,8 @@ def test_the_tutorials_greeter_compiles_as_written():
 
 def test_block_action_lists_drop_actions_of_other_scenarios_but_not_typos():
     # SpeechRecognition1 lists the waiter's ask_destination, which this scenario lacks
-    model = compile_text(HEADER + "  - [Introduction0, LabRegC]\n  - [SpeechRecognition1]\n")
+    with pytest.warns(PomdpcWarning, match="no rule makes an idle action"):  # no [Idle0]
+        model = compile_text(HEADER + "  - [Introduction0, LabRegC]\n  - [SpeechRecognition1]\n")
     assert model.actions.names() == ["greet"]
     text = (
         HEADER.replace("rules:\n", "")
