@@ -79,6 +79,8 @@ class _Builder:
 
     def build(self, f: Formula) -> list[Clause] | None:
         """The DNF condition of ``f``, or None when ``f`` is outside the direct class."""
+        if is_propositional(f):
+            return self.leaf(f)
         if isinstance(f, Not):
             inner = self.build(f.arg)
             return None if inner is None else _negate(inner)
@@ -132,8 +134,18 @@ class _Builder:
         return None
 
 
+#: A condition with more clauses than this is left to the general construction.
+MAX_CLAUSES = 64
+
+
 def _and(left: list[Clause], right: list[Clause]) -> list[Clause]:
-    return [(a[0] + b[0], a[1] + b[1]) for a, b in itertools.product(left, right)]
+    if len(left) * len(right) > MAX_CLAUSES:
+        raise _TooLarge
+    return _simplify([(a[0] + b[0], a[1] + b[1]) for a, b in itertools.product(left, right)])
+
+
+class _TooLarge(Exception):
+    """The condition's normal form grew past MAX_CLAUSES."""
 
 
 def _negate(dnf: list[Clause]) -> list[Clause]:
@@ -161,8 +173,11 @@ def direct_dra(formula: Formula, max_states: int = 100_000) -> RabinAutomaton | 
     """
     props = propositions(formula)
     builder = _Builder(props)
-    dnf = builder.build(formula)
-    if dnf is None:
+    try:
+        dnf = builder.build(formula)
+    except _TooLarge:
+        return None
+    if dnf is None or len(dnf) > MAX_CLAUSES:
         return None
     dnf = _simplify(dnf)
     parts = builder.parts

@@ -3,7 +3,9 @@
 A formula is a tree of :class:`Formula` nodes. Printing is fully parenthesised, so the text
 reads back to the same tree whatever the reader's precedence table. :func:`to_storm` rewrites
 ``W``, ``R``, ``->`` and ``<->`` away, because Storm's parser (stormpy 2.0.0) knows only
-``! & | X F G U``, and quotes every proposition (``"a"``) as Storm's labels need:
+``! & | X F G U``, and quotes every proposition (``"a"``) as Storm's labels need (it also
+writes ``! true`` as ``false`` and ``true & false`` as ``false``: Storm takes a Boolean
+combination of constants alone for an unknown label):
 
 - ``a -> b``  is ``!a | b``;
 - ``a <-> b`` is ``(a & b) | (!a & !b)``;
@@ -193,7 +195,22 @@ def to_storm(formula: Formula) -> str:
     >>> to_storm(Implies(Prop("a"), Finally(Prop("b"))))
     '((! "a") | (F "b"))'
     """
-    return to_text(to_core(formula), quote=True)
+    return to_text(_fold_constants(to_core(formula)), quote=True)
+
+
+def _fold_constants(formula: Formula) -> Formula:
+    """Every Boolean combination of constants alone becomes its value.
+
+    Storm 2.0.0 takes such a subformula (``! true``, ``true & false``) for a label of that
+    name and rejects the property ("unknown label"), so its text never has one.
+    """
+    if is_propositional(formula) and not propositions(formula):
+        return Const(evaluate(formula, set()))
+    if isinstance(formula, Unary):
+        return type(formula)(_fold_constants(formula.arg))
+    if isinstance(formula, Binary):
+        return type(formula)(_fold_constants(formula.left), _fold_constants(formula.right))
+    return formula
 
 
 def propositions(formula: Formula) -> tuple[str, ...]:

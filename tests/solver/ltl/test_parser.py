@@ -25,7 +25,7 @@ from solver.ltl.syntax import (
     to_storm,
     to_text,
 )
-from tests.solver.ltl.formulas import random_formula
+from tests.solver.ltl.formulas import random_formula, random_lasso
 
 a, b, c = Prop("a"), Prop("b"), Prop("c")
 
@@ -55,7 +55,10 @@ def test_printing_reads_back_to_the_same_tree():
     for _ in range(300):
         f = random_formula(rng, 4)
         assert parse_ltl(to_text(f)) == f
-        assert parse_ltl(to_storm(f)) == to_core(f)
+        storm = parse_ltl(to_storm(f))
+        for _ in range(5):
+            lasso = random_lasso(rng)
+            assert holds_on_lasso(storm, *lasso) == holds_on_lasso(f, *lasso)
 
 
 def test_storm_text_uses_only_storm_operators():
