@@ -64,6 +64,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     from compiler.cli import (
         do_commands,
+        ltl_commands,
         model_commands,
         ontology_commands,
         simulate_commands,
@@ -81,6 +82,7 @@ def build_parser() -> argparse.ArgumentParser:
         model_commands,
         solve_commands,
         simulate_commands,
+        ltl_commands,
         do_commands,
         ontology_commands,
     ):
