@@ -153,6 +153,8 @@ def lower_scenario(scenario: Scenario) -> Model:
     metadata = {"scenario": scenario.path}
     if scenario.description:
         metadata["description"] = scenario.description
+    if scenario.specifications:  # parsed by their users (solver.ltl.specifications)
+        metadata["specifications"] = scenario.specifications
     try:
         return compile_ops(
             spaces.states,

@@ -106,3 +106,8 @@ labels:
   delivered: {parcel: delivered}
   in_office: {place: office}
   battery_empty: {battery: empty}
+
+# LTL over the labels (docs/ltl.md), parsed where they are used: pomdpc ltl --model FILE.
+specifications:
+  deliver_safely: "F delivered & G !battery_empty"   # reach-avoid
+  keep_delivering: "G F delivered"

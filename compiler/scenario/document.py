@@ -54,7 +54,7 @@ import numpy as np
 from compiler.errors import Location, ScenarioError
 from compiler.ir.space import FactoredSpace, Pattern
 from compiler.lower.build import Op
-from compiler.scenario.ops import parse_labels, parse_ops, parse_rewards
+from compiler.scenario.ops import parse_labels, parse_ops, parse_rewards, parse_specifications
 from compiler.scenario.spaces import (
     ScenarioSpaces,
     parse_actions,
@@ -79,6 +79,7 @@ TOP_LEVEL_KEYS = (
     "ops",
     "rewards",
     "labels",
+    "specifications",
     "rules",
 )
 SENSES = ("reward", "cost")
@@ -105,6 +106,9 @@ class Scenario:
         (after :func:`compiler.pipeline.expand_scenario`, preceded by the rules' ops).
     labels : dict of str to Pattern
         Atomic propositions as state patterns.
+    specifications : dict of str to dict
+        LTL formulas over the labels, as text with where each starts (``text``, ``file``,
+        ``line``, ``column``): parsed where they are used (``solver.ltl.specifications``).
     description : str
     location : Location
         Where the document starts (for errors that belong to no single op).
@@ -123,6 +127,7 @@ class Scenario:
     b0: np.ndarray
     ops: tuple[Op, ...]
     labels: dict[str, Pattern] = field(default_factory=dict)
+    specifications: dict[str, dict[str, object]] = field(default_factory=dict)
     description: str = ""
     location: Location = Location("<string>", 1, 1)
     variable_locations: dict[str, Location] = field(default_factory=dict)
@@ -214,6 +219,7 @@ def parse_scenario(root: YamlNode, path: str, rule_actions: Sequence[str] = ()) 
         b0=parse_initial(root.get("initial"), states),
         ops=tuple(ops),
         labels=parse_labels(root.get("labels"), states),
+        specifications=parse_specifications(root.get("specifications")),
         description=description,
         location=root.location,
         variable_locations=variable_locations(variables_node),

@@ -339,3 +339,38 @@ def parse_labels(node: YamlNode | None, states: FactoredSpace) -> dict[str, Patt
             )
         labels[name] = parse_pattern(pattern, states, f"label '{name}'")
     return labels
+
+
+def parse_specifications(node: YamlNode | None) -> dict[str, dict[str, object]]:
+    """``specifications:`` ``{name: LTL formula as text}``, kept unparsed with their places.
+
+    The formulas are parsed where they are used (``solver.ltl.specifications``, the
+    synthesis), so this tier never imports the solver; what it keeps is each text and where
+    its first character stands in the file, so their errors point at the YAML line and column.
+
+    Examples
+    --------
+    >>> from compiler.yaml_lines import parse_yaml
+    >>> parse_specifications(parse_yaml('reach: "F goal & G !crash"', "s.yaml"))
+    {'reach': {'text': 'F goal & G !crash', 'file': 's.yaml', 'line': 1, 'column': 9}}
+    """
+    if node is None:
+        return {}
+    node.expect("mapping", "specifications")
+    specifications: dict[str, dict[str, object]] = {}
+    for name, _, formula in node.entries():
+        if formula.kind != "scalar" or not isinstance(formula.value, str):
+            raise formula.error(
+                f"specification '{name}' must be an LTL formula as text, not {formula.describe()}",
+                'quote it: reach: "F goal & G !crash"',
+            )
+        if not formula.text.strip():
+            raise formula.error(f"specification '{name}' is empty", 'e.g. reach: "F goal"')
+        start = formula.location_of(0)
+        specifications[name] = {
+            "text": formula.text,
+            "file": start.file,
+            "line": start.line,
+            "column": start.column,
+        }
+    return specifications
