@@ -294,7 +294,10 @@ def test_timing_stats_exist_and_the_result_is_json() -> None:
 
 def test_a_slow_sequencer_overruns_and_makes_realtime_cycles_start_late() -> None:
     # time.sleep lasts at least its argument, so these counts hold on any machine
-    class Slow(ThreeCycleSequencer):
+    class Slow:
+        def start(self, action_name: str) -> None:
+            pass
+
         def tick(self) -> str:
             time.sleep(0.03)  # three periods of 10 ms
             return DONE
