@@ -364,20 +364,23 @@ def _compare(tokens: Tokens) -> Expr:
     return left
 
 
-def _sum(tokens: Tokens) -> Expr:
-    left = _product(tokens)
-    while tokens.at_op("+", "-"):
+def _left_associative(
+    tokens: Tokens, ops: tuple[str, ...], operand: Callable[[Tokens], Expr]
+) -> Expr:
+    """``operand (op operand)*`` folded to the left: one level of the precedence ladder."""
+    left = operand(tokens)
+    while tokens.at_op(*ops):
         op = tokens.advance().text
-        left = Binary(left.offset, op, left, _product(tokens))
+        left = Binary(left.offset, op, left, operand(tokens))
     return left
+
+
+def _sum(tokens: Tokens) -> Expr:
+    return _left_associative(tokens, ("+", "-"), _product)
 
 
 def _product(tokens: Tokens) -> Expr:
-    left = _unary(tokens)
-    while tokens.at_op("*", "/"):
-        op = tokens.advance().text
-        left = Binary(left.offset, op, left, _unary(tokens))
-    return left
+    return _left_associative(tokens, ("*", "/"), _unary)
 
 
 def _unary(tokens: Tokens) -> Expr:

@@ -211,13 +211,7 @@ def live_states(dra: RabinAutomaton, states: Iterable[int] | None = None) -> set
             nontrivial = len(component) > 1 or allowed.has_edge(*(2 * tuple(component)))
             if nontrivial and component & pair.inf:
                 good |= component
-    live = set(good)
-    frontier = list(good)
-    while frontier:
-        for source in graph.predecessors(frontier.pop()):
-            if source not in live:
-                live.add(source)
-                frontier.append(source)
+    live = set(good).union(*(nx.ancestors(graph, q) for q in good))  # what can reach them
     return live
 
 

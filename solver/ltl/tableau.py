@@ -228,13 +228,7 @@ def _trim(nba: Nba) -> Nba:
         cyclic = len(component) > 1 or graph.has_edge(q, q)
         if cyclic and any(nba.accepting >> s & 1 for s in component):
             good |= component
-    live = set(good)
-    frontier = list(good)
-    while frontier:
-        for source in graph.predecessors(frontier.pop()):
-            if source not in live:
-                live.add(source)
-                frontier.append(source)
+    live = set(good).union(*(nx.ancestors(graph, q) for q in good))  # what can reach them
     keep = sorted(live | {nba.initial})
     new = {q: i for i, q in enumerate(keep)}
 
