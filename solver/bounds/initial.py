@@ -114,7 +114,9 @@ def _informed_operator(sm: SolverModel) -> tuple[sp.csr_matrix, np.ndarray, np.n
         starts = np.repeat(o_csr.indptr[t.col], lengths)
         offsets = np.arange(int(lengths.sum())) - np.repeat(np.cumsum(lengths) - lengths, lengths)
         entry = starts + offsets
-        s = np.repeat(t.row, lengths)
+        # int64: |A| |S| |O| passes 2**31 on large models (11,385 states x 33 actions x
+        # 10^4 observations), and int32 keys wrapped around to negative row indices
+        s = np.repeat(t.row, lengths).astype(np.int64)
         row_keys.append((a * n_s + s) * n_o + o_csr.indices[entry])
         cols.append(np.repeat(t.col, lengths))
         vals.append(np.repeat(t.data, lengths) * o_csr.data[entry])

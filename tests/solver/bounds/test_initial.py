@@ -2,13 +2,21 @@
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
+import scipy.sparse as sp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from compiler.ir.examples import TIGER_VALUE, random_model, tiger
-from solver.bounds.initial import blind_lower_bound, fast_informed_bound, mdp_upper_bound
+from solver.bounds.initial import (
+    _informed_operator,
+    blind_lower_bound,
+    fast_informed_bound,
+    mdp_upper_bound,
+)
 from solver.bounds.sawtooth import SawtoothBound
 from solver.kernels.solver_model import SolverModel
 from solver.search.hsvi import HSVI
@@ -116,3 +124,15 @@ def test_pair_pruning_keeps_the_tighter_of_two_pairs_at_one_belief() -> None:
     store.add(np.array([0, 1]), np.array([0.5, 0.5]), 4.0)
     store.add(np.array([1, 2]), np.array([0.25, 0.75]), 5.0)
     assert store.superfluous(np.ones(3, dtype=bool)).tolist() == [False, True, True]
+
+
+def test_informed_operator_keys_do_not_wrap_around_on_large_models():
+    """(a |S| + s) |O| + o passes 2**31 at 50,000 states and observations: int64 keys."""
+    n = 50_000
+    eye = sp.identity(n, format="csr")
+    operator, row_action, row_state = _informed_operator(
+        SimpleNamespace(num_states=n, num_observations=n, T=[eye, eye], O=[eye, eye])
+    )
+    assert operator.shape == (2 * n, n)
+    assert (row_action == np.repeat([0, 1], n)).all()
+    assert (row_state == np.tile(np.arange(n), 2)).all()
