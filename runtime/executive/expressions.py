@@ -184,8 +184,8 @@ class Not(Expr):
 
 
 @dataclass(frozen=True)
-class Logic(Expr):
-    """``AND`` / ``OR``, short-circuit (a missing fact on the right is not asked for)."""
+class Infix(Expr):
+    """A binary operator ``left op right``: the fields and children of the three kinds below."""
 
     op: str
     left: Expr
@@ -193,6 +193,11 @@ class Logic(Expr):
 
     def children(self) -> tuple[Expr, ...]:
         return (self.left, self.right)
+
+
+@dataclass(frozen=True)
+class Logic(Infix):
+    """``AND`` / ``OR``, short-circuit (a missing fact on the right is not asked for)."""
 
     def evaluate(self, scope: Scope) -> Value:
         left = _truth(self.left.evaluate(scope), self.left.offset)
@@ -202,13 +207,8 @@ class Logic(Expr):
 
 
 @dataclass(frozen=True)
-class Compare(Expr):
-    op: str
-    left: Expr
-    right: Expr
-
-    def children(self) -> tuple[Expr, ...]:
-        return (self.left, self.right)
+class Compare(Infix):
+    """``<``, ``<=``, ``>``, ``>=``, ``==`` (or ``=``), ``!=``."""
 
     def evaluate(self, scope: Scope) -> Value:
         a, b = self.left.evaluate(scope), self.right.evaluate(scope)
@@ -224,13 +224,8 @@ class Compare(Expr):
 
 
 @dataclass(frozen=True)
-class Binary(Expr):
-    op: str
-    left: Expr
-    right: Expr
-
-    def children(self) -> tuple[Expr, ...]:
-        return (self.left, self.right)
+class Binary(Infix):
+    """Arithmetic ``+ - * /`` on numbers and vectors."""
 
     def evaluate(self, scope: Scope) -> Value:
         return arithmetic(
