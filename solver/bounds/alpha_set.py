@@ -20,8 +20,10 @@ Examples
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from solver.growing import GrowingArray, GrowingMatrix
+from solver.kernels.solver_model import SolverModel
 
 #: Tolerance of pointwise dominance (as in SARSOP).
 DOMINANCE_TOLERANCE = 1e-10
@@ -59,11 +61,60 @@ class AlphaSet:
     def __len__(self) -> int:
         return len(self.actions)
 
-    def add(self, alpha: np.ndarray, action: int) -> int:
-        """Append ``alpha`` (shape ``(|S|,)``) for ``action``; returns its position."""
+    def add(self, alpha: np.ndarray, action: int, support: np.ndarray | None = None) -> int:
+        """Append ``alpha`` (shape ``(|S|,)``) for ``action``; returns its position.
+
+        ``support`` (the belief the vector was built at) is not needed here; the MOMDP set
+        (:class:`~solver.bounds.momdp_alpha_set.MomdpAlphaSet`) files the vector by it.
+        """
         self.vectors_t.append(alpha)
         self.actions.append(action)
         return len(self.actions) - 1
+
+    def backup(
+        self,
+        sm: SolverModel,
+        action: int,
+        child_actions: np.ndarray,
+        child_observations: np.ndarray,
+        child_best: np.ndarray,
+        fallback: int,
+        support: np.ndarray,
+    ) -> np.ndarray:
+        """The backed-up vector of ``action`` at a belief on ``support``, in this set's form.
+
+        ``child_best[k]`` is the position of the vector best at the child ``(child_actions[k],
+        child_observations[k])``; observations without a child use ``fallback`` (see
+        :meth:`~solver.kernels.solver_model.SolverModel.backup_from_children`). Here the
+        vector covers every state; ``support`` matters to the MOMDP set only.
+        """
+        return sm.backup_from_children(
+            action, self.vectors_t.view(), child_actions, child_observations, child_best, fallback
+        )
+
+    def value_at(self, alpha: np.ndarray, support: np.ndarray, vals: np.ndarray) -> float:
+        """``alpha . b`` of a vector from :meth:`backup` at the belief ``(support, vals)``."""
+        return float(alpha[support] @ vals)
+
+    def best_rows(
+        self, beliefs: sp.csr_matrix, states: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Best value and position over all vectors for each row of ``beliefs``.
+
+        ``beliefs`` has one column per entry of ``states`` (the rows' union of supports).
+        """
+        scores = np.asarray(beliefs @ self.vectors_t.rows(states))
+        best = np.argmax(scores, axis=1)
+        return scores[np.arange(scores.shape[0]), best], best
+
+    def lowest(self) -> float:
+        """The smallest entry of any vector (a floor of the lower bound)."""
+        return float(self.vectors_t.view().min())
+
+    def policy_fields(self) -> dict[str, np.ndarray]:
+        """The :class:`~solver.policy.alpha.AlphaVectorPolicy` keywords of the set."""
+        vectors, actions = self.policy_arrays()
+        return {"vectors": vectors, "actions": actions}
 
     def vectors(self) -> np.ndarray:
         """``(K, |S|)`` copy of the vectors."""

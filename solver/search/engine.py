@@ -285,18 +285,19 @@ class BoundSearch:
         )
         action = int(np.argmax(q_lower))
         if q_lower[action] > tree.lower.raw[node] + IMPROVEMENT:
-            alpha = sm.backup_from_children(
+            idx, vals = tree.belief(node)
+            alpha = gamma.backup(
+                sm,
                 action,
-                gamma.vectors_t.view(),
                 actions,
                 tree.edge_observation.raw[edges],
                 edge_best,
                 int(tree.best_alpha.raw[node]),
+                idx,
             )
-            idx, vals = tree.belief(node)
-            new_value = float(alpha[idx] @ vals)
+            new_value = gamma.value_at(alpha, idx, vals)
             if new_value > tree.lower.raw[node] + IMPROVEMENT:
-                position = gamma.add(alpha, action)
+                position = gamma.add(alpha, action, idx)
                 tree.lower.raw[node] = new_value
                 tree.best_alpha.raw[node] = position
         self.timer.add("lower backup", time.perf_counter() - started)
@@ -552,9 +553,7 @@ class BoundSearch:
                 (tree.values.raw[entries], column, np.concatenate([[0], np.cumsum(lengths)])),
                 shape=(chunk.size, states.size),
             )
-            scores = beliefs @ gamma.vectors_t.rows(states)
-            best = np.argmax(scores, axis=1)
-            value = scores[np.arange(chunk.size), best]
+            value, best = gamma.best_rows(beliefs, states)
             better = value > tree.lower.raw[chunk]
             tree.lower.raw[chunk[better]] = value[better]
             tree.best_alpha.raw[chunk[better]] = best[better]
@@ -661,10 +660,8 @@ class BoundSearch:
         """The current lower bound as a policy, with bounds, history and statistics."""
         info = self.stats()
         info["interrupted"] = interrupted
-        vectors, actions = self.gamma.policy_arrays()
         return AlphaVectorPolicy(
-            vectors=vectors,
-            actions=actions,
+            **self.gamma.policy_fields(),
             lower=self.lower_root(),
             upper=self.upper_root(),
             history=self.history,

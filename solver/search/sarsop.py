@@ -114,7 +114,7 @@ class SARSOP(HSVI):
 
     def __init__(self, *args, **kwargs):  # noqa: ANN002, ANN003
         super().__init__(*args, **kwargs)
-        low = float(self.gamma.vectors_t.view().min())
+        low = self.gamma.lowest()
         self.bins = ValueBins((low, float(self.upper.corners.max())), np.log(self.sm.num_states))
         self._first_upper: dict[int, float] = {}
 
