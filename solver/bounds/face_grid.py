@@ -429,7 +429,10 @@ class FaceGrid:
         count, num_actions = self.num_points, sm.num_actions
         rewards = np.empty((count, num_actions))
         initial = np.empty(count)
-        rows, points, weights = [], [], []
+        # the children matrix is built batch by batch as CSR blocks (a batch's rows are its
+        # own), so the whole matrix never exists as COO triples beside its CSR: that made a
+        # transient of about 100 MB on the waiter, ten times the matrix
+        data, indices, row_counts = [], [], []
         for first in range(0, count, BUILD_BATCH):
             batch = range(first, min(first + BUILD_BATCH, count))
             columns, states, masses, row_of_column = [], [], [], []
@@ -443,16 +446,22 @@ class FaceGrid:
                 columns.append(column + offset)
                 states.append(state)
                 masses.append(mass)
-                row_of_column.append(index * num_actions + succ.actions)
+                row_of_column.append((index - first) * num_actions + succ.actions)
                 offset += succ.actions.size
             belief, point, weight = self.vertices(
                 np.concatenate(columns), np.concatenate(states), np.concatenate(masses)
             )
-            rows.append(np.concatenate(row_of_column)[belief])
-            points.append(point)
-            weights.append(weight)
+            block = sp.csr_matrix(
+                (weight, (np.concatenate(row_of_column)[belief], point)),
+                shape=(len(batch) * num_actions, count),
+            )
+            data.append(block.data)
+            indices.append(block.indices.astype(np.int32, copy=False))
+            row_counts.append(np.diff(block.indptr))
+        indptr = np.zeros(count * num_actions + 1, dtype=np.int64)
+        np.cumsum(np.concatenate(row_counts), out=indptr[1:])
         children = sp.csr_matrix(
-            (np.concatenate(weights), (np.concatenate(rows), np.concatenate(points))),
+            (np.concatenate(data), np.concatenate(indices), indptr),
             shape=(count * num_actions, count),
         )
         values = initial

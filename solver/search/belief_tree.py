@@ -25,8 +25,76 @@ import numpy as np
 from solver.growing import GrowingArray
 from solver.kernels.solver_model import SolverModel, Successors, sparse_belief
 
-#: Floats of successor matrices kept in memory for re-use (about 200 MB).
-SUCCESSOR_CACHE_FLOATS = 25_000_000
+#: Python's own bytes per cached node (the tuple and four array headers), for the budget.
+_PACKED_OVERHEAD = 600
+
+
+class PackedSuccessors:
+    """A node's :class:`Successors` kept compressed: the joint matrix's non-zeros only.
+
+    The joint matrices of the search are 15-20% full (a child lives on the states consistent
+    with its observation), so its non-zeros with their flat positions take a quarter of the
+    dense bytes; the action, observation and probability of each column are the tree's edge
+    arrays already. :meth:`unpack` rebuilds the same matrix, bit for bit.
+
+    Examples
+    --------
+    >>> from solver.kernels.solver_model import SolverModel
+    >>> from compiler.ir.examples import tiger
+    >>> sm = SolverModel(tiger())
+    >>> succ = sm.successors(np.array([0, 1]), np.array([0.5, 0.5]))
+    >>> packed = PackedSuccessors(succ)
+    >>> edge_data = succ.actions, succ.observations, succ.probabilities, succ.upper_rewards
+    >>> again = packed.unpack(*edge_data)
+    >>> bool(np.array_equal(again.joint, succ.joint)), packed.nbytes < 200 + succ.joint.nbytes
+    (True, True)
+    """
+
+    __slots__ = ("support", "shape", "positions", "values", "rewards")
+
+    def __init__(self, succ: Successors):
+        self.support = succ.support
+        self.shape = succ.joint.shape
+        flat = succ.joint.ravel()
+        positions = np.flatnonzero(flat)
+        index_type = np.int32 if flat.size < 2**31 else np.int64
+        self.positions = positions.astype(index_type)
+        self.values = flat[positions]
+        self.rewards = succ.rewards
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes of the arrays held (support, positions, values, rewards)."""
+        arrays = (self.support, self.positions, self.values, self.rewards)
+        return sum(int(array.nbytes) for array in arrays)
+
+    def unpack(
+        self,
+        actions: np.ndarray,
+        observations: np.ndarray,
+        probabilities: np.ndarray,
+        upper_rewards: np.ndarray,
+    ) -> Successors:
+        """The :class:`Successors` again, given the columns' edge data (from the tree)."""
+        joint = np.zeros(self.shape)
+        joint.ravel()[self.positions] = self.values
+        return Successors(
+            support=self.support,
+            joint=joint,
+            actions=actions,
+            observations=observations,
+            probabilities=probabilities,
+            rewards=self.rewards,
+            upper_rewards=upper_rewards,
+        )
+
+
+#: Bytes of successor matrices kept for re-use, stored compressed (:class:`PackedSuccessors`).
+#: Nodes expanded first are kept (the ones near the root, backed up by most trials). A hit
+#: saves little: rebuilding a TagAvoid node's children costs 43 us, unpacking them 21 us, of
+#: a backup's 500 us; the old dense cache of 200 MB made a third of TagAvoid's peak memory.
+#: 16 MB hold the first 5,000 nodes of TagAvoid, all 3,000 of the waiter's first 20 s.
+SUCCESSOR_CACHE_BYTES = 16 * 2**20
 
 
 #: A child whose normalised belief is this close (max norm) to its parent's is the parent.
@@ -98,8 +166,8 @@ class BeliefTree:
         self.edge_child = GrowingArray(np.int64)
         self.edge_observation = GrowingArray(np.int64)
         self.edge_self = GrowingArray(np.bool_)  # the child is the node's own belief
-        self._successors: dict[int, Successors] = {}
-        self._cached_floats = 0
+        self._successors: dict[int, PackedSuccessors] = {}
+        self._cached_bytes = 0
 
     def __len__(self) -> int:
         return len(self.lower)
@@ -186,16 +254,25 @@ class BeliefTree:
         return succ
 
     def _remember(self, node: int, succ: Successors) -> None:
-        if self._cached_floats + succ.size <= SUCCESSOR_CACHE_FLOATS:
-            self._successors[node] = succ
-            self._cached_floats += succ.size
+        if self._cached_bytes >= SUCCESSOR_CACHE_BYTES:
+            return
+        packed = PackedSuccessors(succ)
+        self._successors[node] = packed
+        self._cached_bytes += packed.nbytes + _PACKED_OVERHEAD
 
     def successors(self, node: int) -> Successors:
-        """The node's successors (cached within a memory budget, else recomputed)."""
-        succ = self._successors.get(node)
-        if succ is None:
-            succ = self.sm.successors(*self.belief(node))
-        return succ
+        """The node's successors (cached compressed within a memory budget, else recomputed)."""
+        packed = self._successors.get(node)
+        if packed is None:
+            return self.sm.successors(*self.belief(node))
+        edges = self.edges(node)
+        start = int(self.reward_start.raw[node])
+        return packed.unpack(
+            self.edge_action.raw[edges].copy(),
+            self.edge_observation.raw[edges].copy(),
+            self.edge_probability.raw[edges].copy(),
+            self.rewards.raw[start : start + self.sm.num_actions].copy(),
+        )
 
     def node_rewards(self, node: int) -> np.ndarray:
         """``R(b, a)`` for every action of an expanded node (a view).

@@ -4,9 +4,12 @@
 :class:`~solver.search.engine.BoundSearch` (belief tree, alpha set, belief-value pairs, face
 grid, the solver's model view, the initial bounds) and adds up the bytes of the numpy arrays
 and scipy sparse matrices it finds, counting each buffer once, by its allocated capacity (a
-:class:`~solver.growing.GrowingArray` holds up to twice what it uses). Python objects around
-them (dicts of beliefs, small lists) are not counted; the process's peak resident size, which
-includes the interpreter with numpy, scipy and (once loaded) numba, is reported beside them.
+:class:`~solver.growing.GrowingArray` holds up to a quarter more than it uses); arrays the
+compiled kernels returned (owned by numba, not by numpy) are counted too. The belief tree's
+cache of successor matrices is its own part, and the tree's dict of belief keys (Python
+objects) is estimated with ``sys.getsizeof``; other Python objects are not counted. The
+process's peak resident size, which includes the interpreter with numpy, scipy and (once
+loaded) numba, is reported beside them.
 
 Examples
 --------
@@ -14,7 +17,7 @@ Examples
 >>> from solver.search.sarsop import SARSOP
 >>> report = memory_report(SARSOP(tiger()))
 >>> sorted(report)[:3], report["alpha set"] > 0
-(['alpha set', 'belief tree', 'belief-value pairs'], True)
+(['alpha set', 'belief keys', 'belief tree'], True)
 """
 
 from __future__ import annotations
@@ -36,8 +39,10 @@ def _buffer_bytes(value: object, seen: set[int], depth: int = 0) -> int:
     if isinstance(value, GrowingArray | GrowingMatrix):
         value = value._data  # the whole allocation, not the filled prefix
     if isinstance(value, np.ndarray):
-        base = value if value.base is None else value.base
-        if id(base) in seen or not isinstance(base, np.ndarray):
+        base = value
+        while isinstance(base.base, np.ndarray):  # a view: count the array owning the bytes
+            base = base.base
+        if id(base) in seen:
             return 0
         seen.add(id(base))
         return int(base.nbytes)
@@ -50,9 +55,15 @@ def _buffer_bytes(value: object, seen: set[int], depth: int = 0) -> int:
         return sum(_buffer_bytes(item, seen, depth + 1) for item in value.values())
     if isinstance(value, _CONTAINERS):
         return sum(_buffer_bytes(item, seen, depth + 1) for item in value)
-    if hasattr(value, "__dict__") and type(value).__module__.startswith("solver."):
-        return sum(_buffer_bytes(item, seen, depth + 1) for item in vars(value).values())
+    if type(value).__module__.startswith("solver."):
+        names = list(getattr(value, "__dict__", {})) + list(getattr(type(value), "__slots__", ()))
+        return sum(_buffer_bytes(getattr(value, name, None), seen, depth + 1) for name in names)
     return 0
+
+
+def _key_bytes(keys: dict[bytes, int]) -> int:
+    """``sys.getsizeof`` of a dict of byte-string keys, its keys and its int values."""
+    return sys.getsizeof(keys) + sum(sys.getsizeof(key) + 28 for key in keys)
 
 
 def peak_resident_bytes() -> int:
@@ -73,19 +84,23 @@ def memory_report(search: object) -> dict[str, int]:
     Returns
     -------
     dict
-        ``{"belief tree", "alpha set", "belief-value pairs", "face grid", "model",
-        "initial bounds", "counted", "peak resident"}`` in bytes; ``counted`` is their sum.
+        ``{"belief tree", "successor cache", "belief keys", "alpha set", "belief-value pairs",
+        "face grid", "model", "initial bounds", "counted", "peak resident"}`` in bytes;
+        ``counted`` is the sum of the parts.
     """
     seen: set[int] = set()
+    tree = getattr(search, "tree", None)
     parts = {
         "alpha set": getattr(search, "gamma", None),
         "belief-value pairs": getattr(search, "upper", None),
         "face grid": getattr(search, "grid", None),
         "initial bounds": getattr(search, "fib", None),
         "model": getattr(search, "sm", None),
-        "belief tree": getattr(search, "tree", None),  # last: it refers to the model
+        "successor cache": getattr(tree, "_successors", None),
+        "belief tree": tree,  # after the model and the cache: it refers to both
     }
     report = {name: _buffer_bytes(part, seen) for name, part in parts.items()}
+    report["belief keys"] = _key_bytes(getattr(tree, "_keys", {}))
     report["counted"] = sum(report.values())
     report["peak resident"] = peak_resident_bytes()
     return report

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from compiler.ir.examples import doorbell, tiger
+from compiler.ir.examples import doorbell, random_model, tiger
 from solver.kernels.solver_model import SolverModel
+from solver.search import belief_tree
 from solver.search.belief_tree import BeliefTree, self_loops
 
 
@@ -43,3 +45,32 @@ def test_a_belief_whose_support_is_not_among_the_children_has_no_loop() -> None:
     assert loops[listen_left].all()
     # opening resets to uniform: never the corner
     assert not loops[succ.actions > 0].any()
+
+
+def test_cached_successors_are_the_computed_ones_bit_for_bit() -> None:
+    sm = SolverModel(random_model(25, 3, 4, seed=7, discount=0.9))
+    tree = BeliefTree(sm)
+    root = tree.add_belief(*tree.model_beliefs_root())
+    computed = tree.expand(root)
+    children = [tree.child(root, edge) for edge in range(tree.edges(root).stop)]
+    for node in (root, *children[:5]):
+        fresh = sm.successors(*tree.belief(node))
+        tree.expand(node)
+        assert node in tree._successors
+        cached = tree.successors(node)
+        for name in ("support", "joint", "actions", "observations", "probabilities", "rewards"):
+            assert np.array_equal(getattr(cached, name), getattr(fresh, name)), name
+        assert np.array_equal(cached.upper_rewards, fresh.upper_rewards)
+    cached = tree.successors(root)
+    cached.joint[:] = -1.0  # a caller's scribbles do not reach the cache
+    assert np.array_equal(tree.successors(root).joint, computed.joint)
+
+
+def test_past_the_cache_budget_successors_are_recomputed(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(belief_tree, "SUCCESSOR_CACHE_BYTES", 0)
+    sm = SolverModel(tiger())
+    tree = BeliefTree(sm)
+    root = tree.add_belief(*tree.model_beliefs_root())
+    computed = tree.expand(root)
+    assert tree._successors == {}
+    assert np.array_equal(tree.successors(root).joint, computed.joint)

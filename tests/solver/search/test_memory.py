@@ -26,7 +26,10 @@ def test_the_parts_grow_with_the_search_and_add_up_to_the_counted_total() -> Non
         search.maintain()
     after = memory_report(search)
     parts = ("alpha set", "belief-value pairs", "face grid", "initial bounds", "model")
-    assert after["counted"] == sum(after[p] for p in (*parts, "belief tree"))
+    tree_parts = ("belief tree", "successor cache", "belief keys")
+    assert after["counted"] == sum(after[p] for p in (*parts, *tree_parts))
     assert after["belief tree"] > before["belief tree"]
+    assert after["successor cache"] > before["successor cache"] > 0  # the root's, then more
+    assert after["belief keys"] > before["belief keys"]
     assert after["alpha set"] >= search.gamma.vectors_t.view().nbytes
     assert after["peak resident"] >= after["counted"]
