@@ -159,10 +159,9 @@ class BeliefController:
     """
 
     def __init__(self, model: Model, policy: Policy):
-        vectors = getattr(policy, "vectors", None)
-        if vectors is not None and np.shape(vectors)[-1] != model.num_states:
+        if isinstance(policy, AlphaVectorPolicy) and policy.num_states != model.num_states:
             raise ValueError(
-                f"the policy's vectors have {np.shape(vectors)[-1]} entries but the model has "
+                f"the policy's vectors have {policy.num_states} entries but the model has "
                 f"{model.num_states} states"
             )
         self.model = model
@@ -177,8 +176,7 @@ class BeliefController:
     def act(self) -> np.ndarray:
         """Best action of every belief."""
         if isinstance(self.policy, AlphaVectorPolicy):
-            scores = np.asarray(self.beliefs @ self.policy.vectors.T)
-            return self.policy.actions[np.argmax(scores, axis=1)]
+            return self.policy.actions[self.policy.best_vectors(self.beliefs)]
         dense = self.beliefs.toarray() if sp.issparse(self.beliefs) else self.beliefs
         return np.array([self.policy.action(b) for b in dense], dtype=np.int64)
 

@@ -19,10 +19,12 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import numpy as np
+
 from compiler.errors import Location, ModelFileError, did_you_mean
 from compiler.ir.model import Model, read_npz
 from solver.policy.alpha import AlphaVectorPolicy
-from solver.policy.momdp import Layout
+from solver.policy.momdp import Layout, MomdpLayout
 from solver.policy.sarsop_xml import read_policy, write_policy
 
 #: Policy file extensions and what they hold.
@@ -60,7 +62,8 @@ def save_policy(
         Passed to :func:`solver.policy.sarsop_xml.write_policy` (size check, MOMDP layout).
     layout : {"auto", "flat", "momdp"}
         The vector layout of a ``.policy`` file (:func:`~solver.policy.momdp.policy_layout`
-        gives the one a model file needs); an ``.npz`` always holds flat vectors.
+        gives the one a model file needs); an ``.npz`` holds the policy's own vectors (flat,
+        or per observed value for a MOMDP policy: :attr:`AlphaVectorPolicy.layout`).
     """
     file = Path(path)
     if _suffix(file) == ".npz":
@@ -110,13 +113,24 @@ def _load_npz_policy(file: Path) -> AlphaVectorPolicy:
 
 
 def _check_fits(policy: AlphaVectorPolicy, model: Model, file: Path) -> None:
-    if policy.vectors.shape[1] != model.num_states:
+    if policy.num_states != model.num_states:
         raise ModelFileError(
-            f"the policy's vectors have {policy.vectors.shape[1]} entries but the model has "
+            f"the policy's vectors have {policy.num_states} entries but the model has "
             f"{model.num_states} states",
             Location(str(file)),
             "was the policy computed for another model?",
         )
+    if policy.layout is not None:
+        split = MomdpLayout.of(model)
+        if not (
+            np.array_equal(split.x, policy.layout.x) and np.array_equal(split.y, policy.layout.y)
+        ):
+            raise ModelFileError(
+                "the policy splits the states by other observed variables than the model's "
+                f"({', '.join(model.observed_variables) or 'none'})",
+                Location(str(file)),
+                "was the policy computed for another model?",
+            )
     if policy.num_vectors and int(policy.actions.max()) >= model.num_actions:
         raise ModelFileError(
             f"the policy uses action {int(policy.actions.max())} but the model has "

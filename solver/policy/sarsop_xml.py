@@ -88,13 +88,22 @@ def _format_row(row: np.ndarray) -> str:
 def _momdp_rows(
     policy: AlphaVectorPolicy, layout: MomdpLayout
 ) -> list[tuple[int, int, np.ndarray]]:
+    """``(action, obsValue, values)`` rows of the MOMDP layout, duplicates dropped.
+
+    A flat vector gives one row per observed value; a MOMDP policy's vector (the search's
+    own split, :attr:`AlphaVectorPolicy.layout`) is one row already.
+    """
     rows = []
     for x in range(layout.num_x):
-        states = np.flatnonzero(layout.x == x)
-        order = np.argsort(layout.y[states])
-        block = policy.vectors[:, states[order]]
+        if policy.layout is not None:
+            mine = np.flatnonzero(policy.vector_x == x)
+            actions, block = policy.actions[mine], policy.vectors[mine]
+        else:
+            states = np.flatnonzero(layout.x == x)
+            order = np.argsort(layout.y[states])
+            actions, block = policy.actions, policy.vectors[:, states[order]]
         seen: set[tuple[int, bytes]] = set()
-        for action, values in zip(policy.actions, block, strict=True):
+        for action, values in zip(actions, block, strict=True):
             key = (int(action), values.tobytes())
             if key not in seen:
                 seen.add(key)
@@ -134,25 +143,33 @@ def write_policy(
     >>> path.read_text().splitlines()[2]
     '<AlphaVector vectorLength="2" numObsValue="1" numVectors="1">'
     """
-    vectors = np.asarray(policy.vectors, dtype=np.float64)
-    if not np.all(np.isfinite(vectors)):
+    if not np.all(np.isfinite(policy.vectors)):
         raise ValueError("a .policy file cannot hold infinite or NaN vector entries")
-    if model is not None and vectors.shape[1] != model.num_states:
+    if model is not None and policy.num_states != model.num_states:
         raise ValueError(
-            f"the policy's vectors have {vectors.shape[1]} entries but the model has "
+            f"the policy's vectors have {policy.num_states} entries but the model has "
             f"{model.num_states} states"
         )
-    split = MomdpLayout.of(model) if model is not None else None
+    split = MomdpLayout.of(model) if model is not None else policy.layout
     if layout == "momdp" and split is None:
         raise ValueError("the MOMDP layout needs the model (which variables are observed)")
-    if layout == "auto" and model is not None:
-        layout = policy_layout(model)
+    if layout == "auto":
+        layout = policy_layout(model) if model is not None else "momdp"
     momdp = split is not None and not split.is_flat and layout == "momdp"
     if momdp:
         assert split is not None
         rows = _momdp_rows(policy, split)
         vector_length, num_obs = split.num_y, split.num_x
     else:
+        if policy.layout is not None and (model is None or not model.discount < 1.0):
+            raise ValueError(
+                "flat vectors of a MOMDP policy need the model, with a discount below 1 "
+                "(the floor min R / (1 - discount) fills the other observed values)"
+            )
+        vectors = policy.vectors
+        if policy.layout is not None:
+            assert model is not None
+            vectors = policy.flat_vectors(float(model.R.min()) / (1.0 - model.discount))
         rows = [(int(a), 0, v) for a, v in zip(policy.actions, vectors, strict=True)]
         vector_length, num_obs = vectors.shape[1], 1
     model_name = model.metadata.get("source", model.name) if model is not None else "unknown"

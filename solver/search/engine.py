@@ -32,9 +32,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from compiler.ir.model import Model
-from solver.bounds.alpha_set import AlphaSet
 from solver.bounds.face_grid import FaceGrid
 from solver.bounds.initial import blind_lower_bound, fast_informed_bound
+from solver.bounds.momdp_alpha_set import alpha_set_for
 from solver.bounds.sawtooth import SawtoothBound
 from solver.kernels.jit import COMPILED_FROM
 from solver.kernels.sawtooth import compiled_superfluous
@@ -148,6 +148,10 @@ class BoundSearch:
         and more); ``"auto"`` starts in numpy and loads them after
         :data:`KERNEL_SWITCH_CPU_SECONDS` of search (on the clock). Both paths give the same
         bounds (tested); only the compiled one prunes superfluous pairs.
+    momdp : bool or None
+        Keep the lower bound's vectors per value of the fully observed state variables
+        (:mod:`solver.bounds.momdp_alpha_set`): None (default) whenever the model allows it,
+        False never, True or ValueError.
     """
 
     method = "search"
@@ -160,6 +164,7 @@ class BoundSearch:
         progress: ProgressCallback | None = None,
         face_grid: bool = True,
         kernels: str = "auto",
+        momdp: bool | None = None,
     ):
         if kernels not in KERNEL_MODES:
             raise ValueError(f"kernels must be one of {KERNEL_MODES}, not {kernels!r}")
@@ -169,7 +174,7 @@ class BoundSearch:
         self.rng = np.random.default_rng(seed)
         self.progress = progress
         self.timer = Timer()
-        self.gamma = AlphaSet.of_vectors(blind_lower_bound(self.sm))
+        self.gamma = alpha_set_for(model, self.sm, blind_lower_bound(self.sm), momdp)
         self.fib = fast_informed_bound(self.sm)
         # what the negligible transitions left out of the predictions may be worth at most
         self.sm.lost_value_cap = min(self.sm.lost_value_cap, float(self.fib.max()))

@@ -112,7 +112,11 @@ def test_both_layouts_read_back_to_the_same_values_where_the_battery_is_known(
         save_policy(policy, tmp_path / f"{layout}.policy", model, layout=layout)
     flat = load_policy(tmp_path / "flat.policy", model)
     momdp = load_policy(tmp_path / "momdp.policy", model)
-    assert np.array_equal(flat.vectors, policy.vectors)
+    # the search keeps delivery's vectors per battery level (MOMDP); the flat file holds
+    # them over all states, the floor min R / (1 - discount) on the other levels
+    assert policy.layout is not None
+    floor = float(model.R.min()) / (1.0 - model.discount)
+    assert np.array_equal(flat.vectors, policy.flat_vectors(floor))
     battery = model.states.decode(np.arange(model.num_states))[:, model.states.position("battery")]
     rng = np.random.default_rng(3)
     for value in range(3):

@@ -1,0 +1,188 @@
+"""The MOMDP lower bound: vectors per observed value, against the flat set and exact VI."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from compiler.ir.examples import tiger
+from compiler.ir.model import Model
+from compiler.ir.space import FactoredSpace, Variable
+from solver.bounds.alpha_set import AlphaSet
+from solver.bounds.initial import blind_lower_bound
+from solver.bounds.momdp_alpha_set import MomdpAlphaSet, alpha_set_for
+from solver.exact import exact_value_iteration
+from solver.kernels.solver_model import SolverModel
+from solver.policy.alpha import AlphaVectorPolicy
+from solver.search.sarsop import SARSOP
+from solver.simulation import simulate
+
+
+def random_momdp(
+    num_x: int, num_y: int, num_actions: int, *, seed: int, hidden_first: bool = False
+):
+    """A random MOMDP: an observed variable ``x`` (revealed by the observation) and a hidden
+    one ``y`` seen through noise; transitions of both depend on the whole state.
+
+    With ``hidden_first`` the hidden variable is declared first, so a slice's states are
+    strided, not contiguous, in the flat order.
+    """
+    rng = np.random.default_rng(seed)
+    observed = Variable("x", tuple(f"x{i}" for i in range(num_x)), observed=True)
+    hidden = Variable("y", tuple(f"y{i}" for i in range(num_y)))
+    variables = [hidden, observed] if hidden_first else [observed, hidden]
+    states = FactoredSpace(variables)
+    n = num_x * num_y
+    digits = states.decode(np.arange(n))
+    x_of = digits[:, 1] if hidden_first else digits[:, 0]
+    num_z = 2
+    observations = FactoredSpace.flat(
+        [f"x{x}z{z}" for x in range(num_x) for z in range(num_z)], "observation"
+    )
+    transitions, emissions = [], []
+    for _ in range(num_actions):
+        # sparse rows: each state reaches 3 successors
+        t = np.zeros((n, n))
+        for s in range(n):
+            t[s, rng.choice(n, size=3, replace=False)] = rng.dirichlet(np.ones(3))
+        transitions.append(t)
+        o = np.zeros((n, num_x * num_z))
+        for s in range(n):
+            noisy = rng.dirichlet(np.ones(num_z) * 0.7)
+            o[s, x_of[s] * num_z : (x_of[s] + 1) * num_z] = noisy
+        emissions.append(o)
+    rewards = rng.uniform(-1.0, 1.0, size=(n, num_actions))
+    b0 = np.zeros(n)
+    start = np.flatnonzero(x_of == 0)
+    b0[start] = rng.dirichlet(np.ones(start.size))
+    return Model(
+        states,
+        FactoredSpace.flat([f"a{i}" for i in range(num_actions)], "action"),
+        observations,
+        transitions,
+        emissions,
+        rewards,
+        b0=b0,
+        discount=0.85,
+        name=f"momdp{num_x}x{num_y}",
+    )
+
+
+@pytest.mark.parametrize("hidden_first", [False, True])
+def test_a_slice_backup_is_the_flat_backup_on_the_slice(hidden_first: bool) -> None:
+    model = random_momdp(3, 4, 2, seed=1, hidden_first=hidden_first)
+    sm = SolverModel(model)
+    blind = blind_lower_bound(sm)
+    flat, split = AlphaSet.of_vectors(blind), alpha_set_for(model, sm, blind)
+    assert isinstance(split, MomdpAlphaSet)
+    rng = np.random.default_rng(0)
+    for _ in range(3):  # grow both sets with the same arbitrary (valid) vectors
+        alpha, action = rng.uniform(-5, 0, model.num_states), int(rng.integers(2))
+        flat.add(alpha, action)
+        for x in range(split.num_x):
+            split.add(alpha[split.states_of[x]], action, split.states_of[x][:1])
+    for x in range(split.num_x):
+        states = split.states_of[x]
+        split_zero = split._ids[0].view()[0]  # the slice-0 copy of blind vector 0
+        # the same choice in both: blind vector 0 (its copy on the successor's slice)
+        obs = np.arange(model.num_observations)
+        successor_x = obs // 2
+        chosen = np.array([split._ids[int(t)].view()[0] for t in successor_x])
+        got = split.backup(sm, 1, np.full(obs.size, 1), obs, chosen, split_zero, states)
+        want = flat.backup(sm, 1, np.full(obs.size, 1), obs, np.zeros(obs.size, int), 0, states)
+        assert got == pytest.approx(want[states], abs=1e-12)
+
+
+def _converged_bounds(model: Model, momdp: bool, gap: float) -> tuple[float, float]:
+    search = SARSOP(model, momdp=momdp)
+    assert isinstance(search.gamma, MomdpAlphaSet) is momdp
+    search.run(timeout=60.0, target_gap=gap)
+    lower, upper = search.lower_root(), search.upper_root()
+    assert upper - lower <= gap
+    return lower, upper
+
+
+@pytest.mark.parametrize("seed, hidden_first", [(3, False), (4, True)])
+def test_momdp_and_flat_searches_bracket_the_exact_value(seed: int, hidden_first: bool) -> None:
+    model = random_momdp(2, 2, 2, seed=seed, hidden_first=hidden_first)
+    optimum = exact_value_iteration(model, epsilon=1e-6, max_vectors=500).value(model.b0)
+    for momdp in (True, False):
+        lower, upper = _converged_bounds(model, momdp, 1e-4)
+        assert lower - 1e-9 <= optimum <= upper + 2e-6
+
+
+@pytest.mark.parametrize("seed, hidden_first", [(12, False), (11, True)])
+def test_momdp_and_flat_searches_give_the_same_bounds(seed: int, hidden_first: bool) -> None:
+    model = random_momdp(3, 4, 2, seed=seed, hidden_first=hidden_first)
+    (low_split, up_split), (low_flat, up_flat) = (
+        _converged_bounds(model, True, 1e-3),
+        _converged_bounds(model, False, 1e-3),
+    )
+    # both brackets are 1e-3 wide and hold the optimum, so they overlap
+    assert low_split <= up_flat + 1e-9 and low_flat <= up_split + 1e-9
+    assert low_split == pytest.approx(low_flat, abs=1e-3)
+
+
+def test_the_momdp_policy_scores_by_slice_and_survives_a_round_trip(tmp_path) -> None:
+    model = random_momdp(3, 4, 2, seed=5, hidden_first=True)
+    search = SARSOP(model)
+    policy = search.run(timeout=5.0, target_gap=1e-3)
+    assert policy.layout is not None and policy.vectors.shape[1] == 4
+    assert policy.value(model.b0) == pytest.approx(policy.lower)
+    # the flat expansion is a valid lower bound with the same value on one-slice beliefs
+    floor = float(model.R.min()) / (1 - model.discount)
+    flat = AlphaVectorPolicy(policy.flat_vectors(floor), policy.actions)
+    rng = np.random.default_rng(2)
+    beliefs = []
+    for x in range(3):
+        belief = np.zeros(model.num_states)
+        states = np.flatnonzero(policy.layout.x == x)
+        belief[states] = rng.dirichlet(np.ones(states.size))
+        beliefs.append(belief)
+        assert flat.value(belief) == pytest.approx(policy.value(belief))
+        assert flat.action(belief) == policy.action(belief)
+    assert policy.best_vectors(np.array(beliefs)).tolist() == [
+        policy.best_vector(b) for b in beliefs
+    ]
+    # a belief over two slices is worth the sum of its parts
+    mixed = 0.3 * beliefs[0] + 0.7 * beliefs[2]
+    assert policy.value(mixed) == pytest.approx(
+        0.3 * policy.value(beliefs[0]) + 0.7 * policy.value(beliefs[2])
+    )
+    assert policy.action(mixed) == policy.action(beliefs[2])
+    policy.save(tmp_path / "p.npz")
+    again = AlphaVectorPolicy.load(tmp_path / "p.npz")
+    assert again.vector_x.tolist() == policy.vector_x.tolist()
+    assert again.value(mixed) == policy.value(mixed)
+    # the simulated value of the policy is bracketed by the bounds
+    run = simulate(model, policy, episodes=2000, seed=0)
+    assert policy.lower - run.ci95 - run.truncation <= run.mean
+    assert run.mean <= policy.upper + run.ci95 + run.truncation
+
+
+def test_the_set_is_flat_where_the_model_does_not_allow_a_split() -> None:
+    model = random_momdp(2, 3, 2, seed=6)
+    sm = SolverModel(model)
+    blind = blind_lower_bound(sm)
+    assert isinstance(alpha_set_for(model, sm, blind, momdp=False), AlphaSet)
+    spread = Model(
+        model.states, model.actions, model.observations, model.T, model.O, model.R,
+        b0=np.full(model.num_states, 1 / model.num_states), discount=model.discount,
+    )  # fmt: skip
+    assert isinstance(alpha_set_for(spread, SolverModel(spread), blind), AlphaSet)
+    with pytest.raises(ValueError, match="initial belief spans 2 values"):
+        alpha_set_for(spread, SolverModel(spread), blind, momdp=True)
+    with pytest.raises(ValueError, match="no state variable is marked observed"):
+        sm_tiger = SolverModel(tiger())
+        alpha_set_for(tiger(), sm_tiger, blind_lower_bound(sm_tiger), momdp=True)
+
+
+def test_pruning_never_empties_a_slice() -> None:
+    model = random_momdp(3, 2, 2, seed=7)
+    sm = SolverModel(model)
+    gamma = alpha_set_for(model, sm, blind_lower_bound(sm))
+    count = len(gamma)  # 2 blind vectors on each of 3 slices
+    assert gamma.keep(np.zeros(count, dtype=bool)) == count - 3
+    assert sorted(gamma.vector_x.view().tolist()) == [0, 1, 2]
+    value, best = gamma.best(gamma.states_of[2], np.ones((2, 1)) / 2)
+    assert best.tolist() == [2] and np.isfinite(value).all()
