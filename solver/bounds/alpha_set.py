@@ -152,7 +152,7 @@ class AlphaSet:
         mask = np.asarray(mask, dtype=bool)
         dropped = int((~mask).sum())
         if dropped:
-            self.vectors_t.replace(self.vectors_t.view()[:, mask])
+            self.vectors_t.keep(mask)  # in place: no copy of the kept vectors
             self.actions.replace(self.actions.view()[mask])
             self.epoch += 1
         return dropped

@@ -295,7 +295,7 @@ class MomdpAlphaSet:
             if ids is None:
                 continue
             kept = mask[ids.view()]
-            self._vectors[x].replace(self._vectors[x].view()[:, kept])
+            self._vectors[x].keep(kept)
             survivors = ids.view()[kept]
             column[survivors] = np.arange(survivors.size)
             ids.replace(renumbered[survivors])

@@ -59,6 +59,10 @@ SWEEP_EVERY_PER_NODE = 0.1
 SWEEP_EVERY_MIN = 50
 #: Nodes whose lower bounds are refreshed together while pruning (bounds the dense block).
 REFRESH_CHUNK = 512
+#: ... and at most about this many floats in the block of vectors one chunk gathers (32 MB):
+#: 512 nodes of RockSample_7_8 over a few thousand states with 3,000 vectors made a
+#: 100-300 MB temporary at each alpha prune.
+REFRESH_BLOCK_FLOATS = 4_000_000
 #: With ``kernels="auto"``, the compiled kernels are loaded once the search has used this many
 #: CPU seconds without meeting its target: loading numba and the cached kernels costs 0.75 s
 #: of CPU (0.8-2.6 s of wall clock on 2 busy cores) and 110 MB, more than RockSample_4_4's
@@ -545,7 +549,12 @@ class BoundSearch:
         tree, gamma = self.tree, self.gamma
         self._restart_lower(nodes[tree.lower_epoch.raw[nodes] != gamma.epoch])
         todo = nodes[tree.lower_stamp.raw[nodes] < len(gamma)]
-        for chunk in np.array_split(todo, max(1, -(-todo.size // REFRESH_CHUNK))):
+        lengths = tree.ptr.raw[todo + 1] - tree.ptr.raw[todo]
+        # the mean support times |Gamma| bounds a chunk's block on average (the union of
+        # the supports is at most the sum of their lengths)
+        per_node = max(1, int(lengths.mean()) if lengths.size else 1) * max(1, len(gamma))
+        size = max(1, min(REFRESH_CHUNK, REFRESH_BLOCK_FLOATS // per_node))
+        for chunk in np.array_split(todo, max(1, -(-todo.size // size))):
             if chunk.size == 0:
                 continue
             starts, ends = tree.ptr.raw[chunk], tree.ptr.raw[chunk + 1]

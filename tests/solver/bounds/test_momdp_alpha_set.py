@@ -105,10 +105,11 @@ def _converged_bounds(model: Model, momdp: bool, gap: float) -> tuple[float, flo
 @pytest.mark.parametrize("seed, hidden_first", [(3, False), (4, True)])
 def test_momdp_and_flat_searches_bracket_the_exact_value(seed: int, hidden_first: bool) -> None:
     model = random_momdp(2, 2, 2, seed=seed, hidden_first=hidden_first)
-    optimum = exact_value_iteration(model, epsilon=1e-6, max_vectors=500).value(model.b0)
+    epsilon = 5e-8  # exact VI's distance to the optimum
+    optimum = exact_value_iteration(model, epsilon=epsilon, max_vectors=500).value(model.b0)
     for momdp in (True, False):
         lower, upper = _converged_bounds(model, momdp, 1e-4)
-        assert lower - 1e-9 <= optimum <= upper + 2e-6
+        assert lower - epsilon <= optimum <= upper + epsilon
 
 
 @pytest.mark.parametrize("seed, hidden_first", [(12, False), (11, True)])
