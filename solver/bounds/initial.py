@@ -9,6 +9,22 @@ stopping early (on a tolerance or an iteration cap) still gives a valid bound (s
 - :func:`mdp_upper_bound` and :func:`fast_informed_bound` start from a super-solution and only
   decrease; the fast-informed bound (Hauskrecht 2000) starts from the MDP Q-values.
 
+The three iterations stop on MacQueen's bounds (Puterman 1994, 6.6.3) rather than on
+the largest change of a sweep: their operators ``B`` are monotone and move with constants,
+``B(x + c) = B(x) + discount c`` for a constant ``c`` (every row of ``T`` holds all its mass,
+the negligible part included through its floor or ceiling term), so a sweep that rose by at
+least ``m`` everywhere (``B(x) >= x + m``) leaves ``B(x) + m rho / (1 - rho)`` still below
+the fixed point (``rho`` the discount times the smallest row mass), and one that fell by at
+least ``|M|`` leaves ``B(x) + M rho / (1 - rho)`` still above it. The iteration stops once the
+spread of a sweep's changes puts the shifted iterate within the tolerance of the fixed point,
+and returns it shifted: on models whose chains reach absorbing states in a few steps
+(RockSample: the exit) that takes tens of sweeps where the largest change needed hundreds
+(``discount^k`` times the distance of the start). No shift helps a state that an action keeps
+for sure (it rises by ``discount^k`` apart from the others), so the blind iteration starts
+those at their value. RockSample_11_11 (249,856 states), under load 2-4: blind 53 -> 0.7 s,
+MDP 40 -> 5.5 s, and the bounds are as tight or tighter (within the tolerance of the fixed
+points, where the largest change left up to ``discount / (1 - discount)`` times it).
+
 Examples
 --------
 >>> from compiler.ir.examples import tiger
@@ -43,6 +59,21 @@ def _lost_flat(sm: SolverModel) -> np.ndarray:
     return np.zeros(sm.num_actions * sm.num_states) if sm.lost is None else sm.lost.T.ravel()
 
 
+def _shift_discount(sm: SolverModel, stacked: sp.csr_matrix, lost: np.ndarray) -> float:
+    """``rho``: the discount times the smallest row mass of ``T`` (kept plus negligible).
+
+    ``B(x + c)`` moves by ``discount c`` times the row's mass, which is 1 up to round-off;
+    taking the smallest keeps MacQueen's shifts sound for rows a little lighter than 1.
+    """
+    mass = np.asarray(stacked.sum(axis=1)).ravel() + lost
+    return sm.discount * min(float(mass.min()), 1.0) if mass.size else 0.0
+
+
+def _macqueen_factor(rho: float) -> float:
+    """``rho / (1 - rho)``: how far a sweep's smallest change carries the iterate."""
+    return rho / (1.0 - rho)
+
+
 def blind_lower_bound(
     sm: SolverModel, *, tolerance: float = 1e-5, max_iterations: int = 10_000
 ) -> np.ndarray:
@@ -52,7 +83,8 @@ def blind_lower_bound(
     ----------
     sm : SolverModel
     tolerance : float
-        Stop when the largest change of a sweep falls below this.
+        Stop once the result is within this of the blind values (MacQueen's bound, see the
+        module docstring) or a sweep's largest change falls below it.
     max_iterations : int
         Cap on the sweeps (the result stays a lower bound).
 
@@ -66,30 +98,55 @@ def blind_lower_bound(
     >>> round(float(blind_lower_bound(SolverModel(tiger()))[0, 0]), 3)  # listen forever
     -20.0
     """
-    n_s, gamma = sm.num_states, sm.discount
+    n_s, n_a, gamma = sm.num_states, sm.num_actions, sm.discount
     # block-diagonal T: row a*|S|+s holds T_a(s, .) shifted to columns a*|S|..., so one
     # product applies every T_a to its own alpha_a
     block = sp.block_diag(sm.T_kept, format="csr")
     lost = _lost_flat(sm)
+    factor = _macqueen_factor(_shift_discount(sm, block, lost))
     start = np.minimum(sm.R.min(axis=0), 0.0) / (1.0 - gamma)
     alpha = np.repeat(start, n_s)  # alpha_a stacked, (A |S|,)
     rewards = sm.R.T.reshape(-1)
+    # where "a" keeps its state for sure its value is known: R(s, a) / (1 - discount); no
+    # shift helps these states (they rise by discount^k, apart from the others), and starting
+    # them there keeps the start below B(start), as R(s, a) / (1 - discount) >= start_a
+    kept = np.concatenate([t.diagonal() for t in sm.T_kept]) == 1.0
+    alpha[kept] = rewards[kept] / (1.0 - gamma)
+    least = np.zeros(n_a)
     for _ in range(max_iterations):
-        # the left-out transitions lead to states worth at least the action's worst
-        floor = np.repeat(alpha.reshape(sm.num_actions, n_s).min(axis=1), n_s)
-        new = rewards + gamma * (block @ alpha + lost * floor)
+        onward = block @ alpha
+        if sm.lost is not None:
+            # the left-out transitions lead to states worth at least the action's worst
+            onward += lost * np.repeat(alpha.reshape(n_a, n_s).min(axis=1), n_s)
+        new = rewards + gamma * onward
         new = np.maximum(new, alpha)  # guards float round-off; the iteration only rises
-        change = float(np.max(np.abs(new - alpha)))
+        rise = (new - alpha).reshape(n_a, n_s)
         alpha = new
-        if change < tolerance:
+        least, most = rise.min(axis=1), rise.max(axis=1)
+        # each action's chain is its own: B(alpha_a) >= alpha_a + least_a everywhere, so
+        # alpha_a + least_a rho / (1 - rho) is still below its fixed point (module docstring)
+        if float(most.max()) < tolerance or float(((most - least) * factor).max()) < tolerance:
             break
-    return alpha.reshape(sm.num_actions, n_s)
+    return alpha.reshape(n_a, n_s) + (least * factor)[:, None]
 
 
 def mdp_upper_bound(
     sm: SolverModel, *, tolerance: float = 1e-5, max_iterations: int = 10_000
 ) -> np.ndarray:
     """Q-values of the fully observable MDP, ``(|S|, |A|)``; ``max_a Q . b`` bounds ``V*(b)``.
+
+    Parameters
+    ----------
+    sm : SolverModel
+    tolerance : float
+        Stop once the result is within this of the MDP's Q-values (MacQueen's bound) or a
+        sweep's largest change falls below it.
+    max_iterations : int
+        Cap on the sweeps (the result stays an upper bound).
+
+    Returns
+    -------
+    numpy.ndarray, shape (|S|, |A|)
 
     Examples
     --------
@@ -102,17 +159,24 @@ def mdp_upper_bound(
     stacked = _stacked_transitions(sm)
     start = max(float(sm.R.max()), 0.0) / (1.0 - gamma)
     lost = _lost_flat(sm)
+    factor = _macqueen_factor(_shift_discount(sm, stacked, lost))
     q = np.full((sm.num_states, sm.num_actions), start)
+    fall = 0.0
     for _ in range(max_iterations):
         value = q.max(axis=1)
-        onward = stacked @ value + lost * value.max()
+        onward = stacked @ value
+        if sm.lost is not None:  # the left-out transitions lead somewhere worth at most max V
+            onward += lost * value.max()
         new = sm.R + gamma * onward.reshape(sm.num_actions, sm.num_states).T
         new = np.minimum(new, q)
-        change = float(np.max(np.abs(new - q)))
+        change = new - q
         q = new
-        if change < tolerance:
+        # B(q) <= q - fall everywhere, so q - fall rho / (1 - rho) is still above the fixed
+        # point (module docstring); the spread of the changes bounds what is left
+        fall, steepest = -float(change.max()), -float(change.min())
+        if steepest < tolerance or (steepest - fall) * factor < tolerance:
             break
-    return q
+    return q - fall * factor
 
 
 def _informed_operator(sm: SolverModel) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
@@ -170,14 +234,22 @@ def fast_informed_bound(
     q = mdp_upper_bound(sm, tolerance=tolerance) if start is None else start.T.copy()
     rewards = sm.R.T.reshape(-1)
     lost = _lost_flat(sm)
+    size = sm.num_actions * sm.num_states
+    # a constant c added to q moves row (a, s) by discount c sum_o sum_s' T O (the same for
+    # every a' inside the max) plus discount c lost: MacQueen's shift holds as for the MDP
+    mass = np.bincount(flat_index, np.asarray(operator.sum(axis=1)).ravel(), minlength=size)
+    factor = _macqueen_factor(gamma * min(float((mass + lost).min()), 1.0) if size else 0.0)
+    fall = 0.0
     for _ in range(max_iterations):
         best_next = (operator @ q).max(axis=1)
-        future = np.bincount(flat_index, best_next, minlength=sm.num_actions * sm.num_states)
-        future += lost * q.max()  # what the negligible transitions lead to, at most
+        future = np.bincount(flat_index, best_next, minlength=size)
+        if sm.lost is not None:  # what the negligible transitions lead to, at most
+            future += lost * q.max()
         new = (rewards + gamma * future).reshape(sm.num_actions, sm.num_states).T
         new = np.minimum(new, q)
-        change = float(np.max(np.abs(new - q)))
+        change = new - q
         q = new
-        if change < tolerance:
+        fall, steepest = -float(change.max()), -float(change.min())
+        if steepest < tolerance or (steepest - fall) * factor < tolerance:
             break
-    return q.T.copy()
+    return (q - fall * factor).T.copy()
