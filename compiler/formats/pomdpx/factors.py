@@ -125,10 +125,12 @@ class FactorTable:
         keys = np.concatenate([np.array(single_keys, dtype=np.int64), *self._keys])
         values = np.concatenate([np.array(single_values, dtype=np.float64), *self._values])
         seqs = np.concatenate([np.array(single_seqs, dtype=np.int64), *self._seqs])
+        # the Entries' blocks are joined: drop them (RockSample_11_11's ObsFunction kept
+        # 376 MB of them for the whole read)
+        self._keys, self._values, self._seqs, self._single = [], [], [], ([], [], [])
         if not keys.size:
             return
         cleared = np.full(keys.size, -1, dtype=np.int64)
-        digits = (keys[:, None] // self.strides) % self.sizes
         by_pattern: dict[tuple[bool, ...], list[tuple[int, int]]] = {}
         for fixed, key, seq in self._clears:
             by_pattern.setdefault(fixed, []).append((key, seq))
@@ -139,7 +141,7 @@ class FactorTable:
             clear_keys, clear_seqs = clear_keys[order], clear_seqs[order]
             last = np.append(clear_keys[1:] != clear_keys[:-1], True)
             clear_keys, clear_seqs = clear_keys[last], clear_seqs[last]
-            probe = digits[:, np.array(fixed)] @ self.strides[np.array(fixed)]
+            probe = self._fixed_part(keys, fixed)
             at = np.minimum(np.searchsorted(clear_keys, probe), clear_keys.size - 1)
             hit = clear_keys[at] == probe
             cleared = np.where(hit, np.maximum(cleared, clear_seqs[at]), cleared)
@@ -154,6 +156,19 @@ class FactorTable:
         self.row_keys, self.cols = keys[nonzero] // child, keys[nonzero] % child
         self.values = values[nonzero]
         self.entries = seqs[nonzero] // 2  # the Entry (file order) that wrote each non-zero
+        self._clears = []
+
+    def _fixed_part(self, keys: np.ndarray, fixed: tuple[bool, ...]) -> np.ndarray:
+        """The part of each key made of the ``fixed`` tokens' digits.
+
+        One token at a time: a ``(keys, tokens)`` matrix of digits was 1.3 GB for
+        RockSample_11_11's ObsFunction (12 M keys x 14 tokens).
+        """
+        probe = np.zeros(keys.size, dtype=np.int64)
+        for token in np.flatnonzero(np.array(fixed)):
+            stride, size = self.strides[token], self.sizes[token]
+            probe += (keys // stride) % size * stride
+        return probe
 
     def parent_key(self, parent_digits: list[np.ndarray], count: int) -> np.ndarray:
         """The row keys of ``count`` parent configurations (one index array per parent)."""

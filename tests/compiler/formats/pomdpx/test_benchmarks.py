@@ -99,7 +99,7 @@ def test_benchmark_round_trips_through_pomdpx(path, tmp_path):
 @needs_shared
 @pytest.mark.skipif(
     not os.environ.get("POMDPC_SLOW_TESTS"),
-    reason="RockSample_11_11.pomdpx (249,856 states) takes ~25 s and 1.9 GB to read "
+    reason="RockSample_11_11.pomdpx (249,856 states) takes ~18 s and 0.65 GB to read "
     "(SARSOP: 36 s, 1.8 GB); set POMDPC_SLOW_TESTS=1 to run it",
 )
 def test_huge_rocksample_reads():
