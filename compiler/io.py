@@ -16,11 +16,8 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
+from compiler import formats
 from compiler.errors import Location, ModelFileError, did_you_mean
-from compiler.formats import drn, pddl, prism
-from compiler.formats.cassandra import file as cassandra
-from compiler.formats.pomdpx import file as pomdpx
-from compiler.formats.rddl import writer as rddl
 from compiler.ir.check import load_npz
 from compiler.ir.model import Model
 
@@ -47,11 +44,45 @@ def compile_scenario_file(path: Path) -> Model:
     return compile_file(path)
 
 
+# Each format module is loaded on first use (compiler.formats.__getattr__), so these go
+# through the package's attributes at call time: reading a .pomdp loads no XML.
+def _read_pomdp(path: Path) -> Model:
+    return formats.cassandra.read(path)
+
+
+def _read_pomdpx(path: Path) -> Model:
+    return formats.pomdpx.read(path)
+
+
+def _write_pomdp(model: Model, path: Path) -> object:
+    return formats.cassandra.write(model, path)
+
+
+def _write_pomdpx(model: Model, path: Path) -> object:
+    return formats.pomdpx.write(model, path)
+
+
+def _write_rddl(model: Model, path: Path) -> object:
+    return formats.rddl.write(model, path)
+
+
+def _write_pddl(model: Model, path: Path) -> object:
+    return formats.pddl.write(model, path)
+
+
+def _write_drn(model: Model, path: Path) -> object:
+    return formats.drn.write(model, path)
+
+
+def _write_prism(model: Model, path: Path) -> object:
+    return formats.prism.write(model, path)
+
+
 #: extension -> the function reading a Model from such a file
 READERS: dict[str, Reader] = {
     ".npz": load_npz,  # Model.load, then the checker (exact for our own files)
-    ".pomdp": cassandra.read,
-    ".pomdpx": pomdpx.read,
+    ".pomdp": _read_pomdp,
+    ".pomdpx": _read_pomdpx,
     ".yaml": compile_scenario_file,
     ".yml": compile_scenario_file,
 }
@@ -59,12 +90,12 @@ READERS: dict[str, Reader] = {
 #: format name -> (the function writing a model to a path, file suffix)
 WRITERS: dict[str, tuple[Writer, str]] = {
     "npz": (Model.save, ".npz"),
-    "pomdp": (cassandra.write, ".pomdp"),
-    "pomdpx": (pomdpx.write, ".pomdpx"),
-    "rddl": (rddl.write, "_domain.rddl"),
-    "pddl": (pddl.write, "_domain.pddl"),
-    "drn": (drn.write, ".drn"),
-    "prism": (prism.write, ".prism"),
+    "pomdp": (_write_pomdp, ".pomdp"),
+    "pomdpx": (_write_pomdpx, ".pomdpx"),
+    "rddl": (_write_rddl, "_domain.rddl"),
+    "pddl": (_write_pddl, "_domain.pddl"),
+    "drn": (_write_drn, ".drn"),
+    "prism": (_write_prism, ".prism"),
 }
 
 
