@@ -219,7 +219,22 @@ def fast_informed_bound(
 
     ``alpha_a(s) = R(s,a) + discount sum_o max_a' sum_s' T_a(s,s') O_a(s',o) alpha_a'(s')``
     (negligible transitions bounded by their mass times the largest entry), iterated from
-    the MDP Q-values (or ``start``), which it can only lower.
+    the MDP Q-values (or ``start``, which must be above the fixed point), which it can only
+    lower, until MacQueen's bound puts it within ``tolerance`` of the fixed point or a sweep
+    changes no entry by more than ``tolerance`` (module docstring).
+
+    Parameters
+    ----------
+    sm : SolverModel
+    tolerance : float
+    max_iterations : int
+        Cap on the sweeps (the result stays an upper bound).
+    start : numpy.ndarray, shape (|A|, |S|), optional
+        Vectors to start from instead of the MDP Q-values.
+
+    Returns
+    -------
+    numpy.ndarray, shape (|A|, |S|)
 
     Examples
     --------
