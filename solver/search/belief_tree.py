@@ -20,6 +20,8 @@ True
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import numpy as np
 
 from solver.growing import GrowingArray
@@ -95,10 +97,24 @@ class PackedSuccessors:
 #: a backup's 500 us; the old dense cache of 200 MB made a third of TagAvoid's peak memory.
 #: 16 MB hold the first 5,000 nodes of TagAvoid, all 3,000 of the waiter's first 20 s.
 SUCCESSOR_CACHE_BYTES = 16 * 2**20
+#: ... and the successors of the most recently used nodes are kept as they are, within this
+#: budget: a trial asks for a node's successors on its way down (:meth:`BeliefTree.child`)
+#: and again when it backs the node up, so on models whose nodes outgrow the packed cache
+#: (RockSample_11_11: ~400 kB per node, 2.3 ms to rebuild) every trial step rebuilt them 3
+#: times (10,526 rebuilds for 3,774 backups, 60% of the search).
+RECENT_SUCCESSORS_BYTES = 32 * 2**20
 
 
 #: A child whose normalised belief is this close (max norm) to its parent's is the parent.
 SELF_LOOP_TOLERANCE = 1e-9
+
+
+def _successors_bytes(succ: Successors) -> int:
+    """Bytes of the arrays of ``succ``."""
+    return sum(
+        int(a.nbytes)
+        for a in (succ.support, succ.joint, succ.actions, succ.observations, succ.probabilities)
+    )
 
 
 def self_loops(idx: np.ndarray, vals: np.ndarray, succ: Successors) -> np.ndarray:
@@ -168,6 +184,8 @@ class BeliefTree:
         self.edge_self = GrowingArray(np.bool_)  # the child is the node's own belief
         self._successors: dict[int, PackedSuccessors] = {}
         self._cached_bytes = 0
+        self._recent: OrderedDict[int, Successors] = OrderedDict()
+        self._recent_bytes = 0
 
     def __len__(self) -> int:
         return len(self.lower)
@@ -251,6 +269,8 @@ class BeliefTree:
         self.reward_start.raw[node] = len(self.rewards)
         self.rewards.extend(succ.upper_rewards)  # the tree's Q-values are upper bounds
         self._remember(node, succ)
+        if node not in self._successors:
+            self._keep_recent(node, succ)
         return succ
 
     def _remember(self, node: int, succ: Successors) -> None:
@@ -261,10 +281,20 @@ class BeliefTree:
         self._cached_bytes += packed.nbytes + _PACKED_OVERHEAD
 
     def successors(self, node: int) -> Successors:
-        """The node's successors (cached compressed within a memory budget, else recomputed)."""
+        """The node's successors (cached compressed within a memory budget, else recomputed).
+
+        Recomputed ones are kept for the next calls while they are among the most recently
+        used within :data:`RECENT_SUCCESSORS_BYTES` (callers never modify them).
+        """
         packed = self._successors.get(node)
         if packed is None:
-            return self.sm.successors(*self.belief(node))
+            recent = self._recent.get(node)
+            if recent is not None:
+                self._recent.move_to_end(node)
+                return recent
+            succ = self.sm.successors(*self.belief(node))
+            self._keep_recent(node, succ)
+            return succ
         edges = self.edges(node)
         start = int(self.reward_start.raw[node])
         return packed.unpack(
@@ -273,6 +303,16 @@ class BeliefTree:
             self.edge_probability.raw[edges].copy(),
             self.rewards.raw[start : start + self.sm.num_actions].copy(),
         )
+
+    def _keep_recent(self, node: int, succ: Successors) -> None:
+        size = _successors_bytes(succ)
+        if size > RECENT_SUCCESSORS_BYTES:
+            return
+        self._recent[node] = succ
+        self._recent_bytes += size
+        while self._recent_bytes > RECENT_SUCCESSORS_BYTES:
+            _, dropped = self._recent.popitem(last=False)
+            self._recent_bytes -= _successors_bytes(dropped)
 
     def node_rewards(self, node: int) -> np.ndarray:
         """``R(b, a)`` for every action of an expanded node (a view).
