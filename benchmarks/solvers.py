@@ -29,6 +29,7 @@ import os
 import resource
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -111,6 +112,39 @@ def resolve_models(names: list[str]) -> list[Path]:
     return paths
 
 
+def exported_scenario(path: Path, observe: list[str], folder: Path) -> Path:
+    """Compile a scenario ``.yaml`` into ``folder`` as the file both solvers read.
+
+    ``observe`` names state variables to mark fully observed (their values must be revealed
+    by the observations, as the waiter's navigation is): the model is then written as a
+    POMDPX with ``fullyObs`` variables, which SARSOP reads as a MOMDP and our search splits
+    the same way; without observed variables, as a ``.pomdp``.
+    """
+    from dataclasses import replace
+
+    from compiler.io import load_model, save_model
+    from compiler.ir.check import unrevealed_observed
+    from compiler.ir.model import Model
+    from compiler.ir.space import FactoredSpace
+
+    model = load_model(path)
+    if observe:
+        variables = [
+            replace(v, observed=v.observed or v.name in observe) for v in model.states.variables
+        ]
+        model = Model(
+            FactoredSpace(variables), model.actions, model.observations, model.T, model.O,
+            model.R, b0=model.b0, discount=model.discount, name=model.name,
+        )  # fmt: skip
+        found = unrevealed_observed(model)
+        if found is not None:
+            raise SystemExit(f"{path}: the observations do not reveal '{found[0]}'")
+    suffix = ".pomdpx" if model.observed_variables else ".pomdp"
+    out = folder / (path.stem + ("-observed" if observe else "") + suffix)
+    save_model(model, out)
+    return out
+
+
 def run_one(model_path: str, method: str, timeout: float, reference: float | None) -> dict:
     """Solve one model with one method in this process; returns the row as a dict."""
     import numpy as np
@@ -150,7 +184,23 @@ def run_one(model_path: str, method: str, timeout: float, reference: float | Non
         "gap_pct": 100.0 * (policy.upper - policy.lower) / scale,
         "s_to_gap_1pct": before_clock + float(history[within, 0][0]) if within.any() else None,
         "info": policy.info,
+        # (seconds counting the time before the clock, lower bound): to time the 1% mark
+        # against a reference known only later (the C++ run's own final bound)
+        "trace": [[before_clock + float(t), float(lo)] for t, lo, _ in history.tolist()],
     }
+
+
+def first_within(trace: list[list[float]], reference: float | None) -> float | None:
+    """The first time of ``(time, lower)`` rows whose lower bound is within 1% of ``reference``.
+
+    Examples
+    --------
+    >>> first_within([[0.5, 9.0], [1.5, 9.95]], 10.0)
+    1.5
+    """
+    if reference is None:
+        return None
+    return next((t for t, lower in trace if lower >= reference - 0.01 * abs(reference)), None)
 
 
 #: Runs its arguments as a command and prints the child's peak resident size (KB).
@@ -166,8 +216,6 @@ def sarsop_time_to(binary: str, model: Path, timeout: float, reference: float | 
     Parses its progress table (time, #trial, #backup, LB, UB, ...). For the side-by-side
     ratio only: the binary is built outside the project (see REFERENCE.md).
     """
-    import tempfile
-
     with tempfile.TemporaryDirectory() as scratch:
         # through a small Python parent whose only child is pomdpsol: its RUSAGE_CHILDREN
         # peak is then pomdpsol's own (ours would include our earlier solver subprocesses)
@@ -201,16 +249,11 @@ def sarsop_time_to(binary: str, model: Path, timeout: float, reference: float | 
                 continue
     if not rows:
         return {"cpp_status": f"no progress table (exit {done.returncode})"}
-    reached = None
-    if reference is not None:
-        for seconds, _, _, lower, _ in rows:
-            if lower >= reference - 0.01 * abs(reference):
-                reached = seconds
-                break
+    trace = [[seconds, lower] for seconds, _, _, lower, _ in rows]
     return {
         "cpp_lower": rows[-1][3],
         "cpp_upper": rows[-1][4],
-        "cpp_s_to_1pct": reached,
+        "cpp_s_to_1pct": first_within(trace, rows[-1][3] if reference is None else reference),
         "cpp_peak_mb": peak_mb,
     }
 
@@ -238,6 +281,15 @@ def main(argv: list[str] | None = None) -> int:
         "report the ratio of the times to reach 1%% of the reference lower bound",
     )
     parser.add_argument(
+        "--observe",
+        nargs="+",
+        default=[],
+        metavar="VARIABLE",
+        help="mark these state variables of the .yaml scenarios fully observed (e.g. the "
+        "waiter's navigation); scenarios are compiled to a .pomdp, or to a POMDPX with "
+        "observed variables, which both solvers read",
+    )
+    parser.add_argument(
         "--one", nargs=4, metavar=("MODEL", "METHOD", "TIMEOUT", "REF"), help=argparse.SUPPRESS
     )
     args = parser.parse_args(argv)
@@ -256,7 +308,12 @@ def main(argv: list[str] | None = None) -> int:
         print("|" + "---|" * len(header))
     else:
         print(" ".join(_cell({k: k}, k, w, "") for k, w, _ in COLUMNS))
-    for path in resolve_models(names):
+    scratch = Path(tempfile.mkdtemp(prefix="pomdpc-bench-"))
+    paths = [
+        exported_scenario(p, args.observe, scratch) if p.suffix.lower() in (".yaml", ".yml") else p
+        for p in resolve_models(names)
+    ]
+    for path in paths:
         ref_row = references.get(path.name, {})
         reference = _number(ref_row.get("lb at b0"))
         for method in args.methods:
@@ -279,9 +336,14 @@ def main(argv: list[str] | None = None) -> int:
             row["sarsop_s_to_1pct"] = ref_row.get("s to 1%") or "-"
             if args.sarsop_binary and path.suffix.lower() in (".pomdp", ".pomdpx"):
                 row.update(sarsop_time_to(args.sarsop_binary, path, args.timeout, reference))
+                if reference is None and row.get("cpp_lower") is not None:
+                    # no measured reference (a compiled scenario): the C++ run's own bound
+                    row["reference"] = row["cpp_lower"]
+                    row["s_to_1pct"] = first_within(row["trace"], row["cpp_lower"])
                 ours, theirs = row.get("s_to_1pct"), row.get("cpp_s_to_1pct")
                 if ours is not None and theirs:
                     row["ratio"] = ours / theirs
+            del row["trace"]
             rows.append(row)
             cells = [_cell(row, key, width, spec) for key, width, spec in COLUMNS]
             if args.markdown:
