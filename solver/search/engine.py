@@ -67,11 +67,20 @@ REFRESH_BLOCK_FLOATS = 4_000_000
 #: CPU seconds without meeting its target: loading numba and the cached kernels costs 0.75 s
 #: of CPU (0.8-2.6 s of wall clock on 2 busy cores) and 110 MB, more than RockSample_4_4's
 #: search needs in numpy to come within 1% of its value, while a longer search runs 2-3
-#: times more backups per second with them. Paying the load once the search has cost about
-#: as much (the ski-rental rule) keeps short solves free of it and costs long ones at most
-#: about twice the load. CPU time, not wall time: the decision then does not depend on
-#: what else the machine runs.
-KERNEL_SWITCH_CPU_SECONDS = 0.75
+#: times more backups per second with them. Paying the load once the search has lost about
+#: as much by running without them (the ski-rental rule: at half the compiled speed, after
+#: twice the load's CPU) keeps short solves free of it and costs long ones at most about
+#: twice the load. CPU time, not wall time: the decision then does not depend on what else
+#: the machine runs.
+KERNEL_SWITCH_CPU_SECONDS = 1.5
+#: ... but already after this much CPU where the numpy path runs fewer than
+#: :data:`SLOW_NUMPY_BACKUPS_PER_SECOND` backups per CPU second: there the kernels run 5-8
+#: times faster (4x5x2.95: 568 backups/s in numpy, ~4,500 compiled) and pay their load back
+#: within a second, while fast numpy paths (RockSample_4_4: ~2,500/s, solved in 0.6 CPU s)
+#: finish before the switch. (The switch was at 0.75 CPU s for every model: RockSample_4_4's
+#: solve is about that long, so one process in two loaded numba, 2.2 s instead of 1.4 s.)
+SLOW_NUMPY_PROBE_SECONDS = 0.2
+SLOW_NUMPY_BACKUPS_PER_SECOND = 1500.0
 #: Models of at most this many states get their face grid (:mod:`solver.bounds.face_grid`)
 #: before the clock starts: at most 1,500 points, milliseconds. Larger ones get it once the
 #: search has used :data:`GRID_SWITCH_CPU_SECONDS` without meeting its target: the waiter's
@@ -630,7 +639,11 @@ class BoundSearch:
                 self.maintain()
                 self.record()
                 cpu = time.process_time() - self._cpu_start
-                if self._kernels_pending and cpu >= KERNEL_SWITCH_CPU_SECONDS:
+                slow = (
+                    cpu >= SLOW_NUMPY_PROBE_SECONDS
+                    and self.backups < SLOW_NUMPY_BACKUPS_PER_SECOND * cpu
+                )
+                if self._kernels_pending and (cpu >= KERNEL_SWITCH_CPU_SECONDS or slow):
                     started = time.perf_counter()
                     self.load_kernels()
                     self.timer.add("kernel loading", time.perf_counter() - started)

@@ -80,8 +80,9 @@ def test_info_loads_neither_numba_nor_pybullet_nor_owlready2(tmp_path: Path, suf
 
 def test_a_solve_shorter_than_the_kernel_switch_never_loads_numba(tmp_path: Path) -> None:
     # 30 states: above solver.kernels.jit.COMPILED_FROM, so the kernels would be loaded after
-    # solver.search.engine.KERNEL_SWITCH_CPU_SECONDS of search; this one stops before
+    # solver.search.engine.KERNEL_SWITCH_CPU_SECONDS of search, or SLOW_NUMPY_PROBE_SECONDS
+    # (0.2 s) where numpy runs slowly, as on this dense model; this one stops before
     model = tmp_path / "random30.pomdp"
     save_model(random_model(30, 3, 3, seed=1, discount=0.95), model)
-    modules = loaded_by("solve", str(model), "--timeout", "0.3", "--quiet")
+    modules = loaded_by("solve", str(model), "--timeout", "0.15", "--quiet")
     assert below(modules, HEAVY_PACKAGES) == []
