@@ -613,21 +613,26 @@ def unrevealed_observed(model: Model) -> tuple[str, int, int, int, int] | None:
             continue
         stride, size = int(model.states.strides[position]), int(model.states.sizes[position])
         for action, matrix in enumerate(model.O):
-            coo = matrix.tocoo()
-            if coo.nnz == 0:
+            # column by column (CSC): each observation's emitting end states are contiguous,
+            # so their lowest and highest digit come from one reduceat (ufunc.at took 1.1 s
+            # on RockSample_11_11's 16 x 249,856 x 244 observations)
+            csc = sp.csc_matrix(matrix, copy=True)  # eliminate_zeros must not touch the model
+            csc.eliminate_zeros()
+            if csc.nnz == 0:
                 continue
-            digits = (coo.row // stride) % size
-            low = np.full(matrix.shape[1], size, dtype=np.int64)
-            high = np.full(matrix.shape[1], -1, dtype=np.int64)
-            np.minimum.at(low, coo.col, digits)
-            np.maximum.at(high, coo.col, digits)
-            mixed = np.flatnonzero((high >= 0) & (low != high))
+            digits = (csc.indices.astype(np.int64) // stride) % size
+            emitted = np.flatnonzero(np.diff(csc.indptr) > 0)
+            starts = csc.indptr[emitted]
+            low = np.minimum.reduceat(digits, starts)
+            high = np.maximum.reduceat(digits, starts)
+            mixed = np.flatnonzero(low != high)
             if mixed.size:
-                obs = int(mixed[0])
-                emitting = coo.row[coo.col == obs]
+                k = int(mixed[0])
+                obs = int(emitted[k])
+                emitting = csc.indices[csc.indptr[obs] : csc.indptr[obs + 1]].astype(np.int64)
                 emitting_digits = (emitting // stride) % size
-                first = int(emitting[emitting_digits == low[obs]][0])
-                second = int(emitting[emitting_digits == high[obs]][0])
+                first = int(emitting[emitting_digits == low[k]][0])
+                second = int(emitting[emitting_digits == high[k]][0])
                 return variable.name, action, obs, first, second
     return None
 
