@@ -54,30 +54,6 @@ def _read_pomdpx(path: Path) -> Model:
     return formats.pomdpx.read(path)
 
 
-def _write_pomdp(model: Model, path: Path) -> object:
-    return formats.cassandra.write(model, path)
-
-
-def _write_pomdpx(model: Model, path: Path) -> object:
-    return formats.pomdpx.write(model, path)
-
-
-def _write_rddl(model: Model, path: Path) -> object:
-    return formats.rddl.write(model, path)
-
-
-def _write_pddl(model: Model, path: Path) -> object:
-    return formats.pddl.write(model, path)
-
-
-def _write_drn(model: Model, path: Path) -> object:
-    return formats.drn.write(model, path)
-
-
-def _write_prism(model: Model, path: Path) -> object:
-    return formats.prism.write(model, path)
-
-
 #: extension -> the function reading a Model from such a file
 READERS: dict[str, Reader] = {
     ".npz": load_npz,  # Model.load, then the checker (exact for our own files)
@@ -90,12 +66,12 @@ READERS: dict[str, Reader] = {
 #: format name -> (the function writing a model to a path, file suffix)
 WRITERS: dict[str, tuple[Writer, str]] = {
     "npz": (Model.save, ".npz"),
-    "pomdp": (_write_pomdp, ".pomdp"),
-    "pomdpx": (_write_pomdpx, ".pomdpx"),
-    "rddl": (_write_rddl, "_domain.rddl"),
-    "pddl": (_write_pddl, "_domain.pddl"),
-    "drn": (_write_drn, ".drn"),
-    "prism": (_write_prism, ".prism"),
+    "pomdp": (lambda model, path: formats.cassandra.write(model, path), ".pomdp"),
+    "pomdpx": (lambda model, path: formats.pomdpx.write(model, path), ".pomdpx"),
+    "rddl": (lambda model, path: formats.rddl.write(model, path), "_domain.rddl"),
+    "pddl": (lambda model, path: formats.pddl.write(model, path), "_domain.pddl"),
+    "drn": (lambda model, path: formats.drn.write(model, path), ".drn"),
+    "prism": (lambda model, path: formats.prism.write(model, path), ".prism"),
 }
 
 
