@@ -50,6 +50,7 @@ DEFAULT_MODELS = [
 PARTS = [
     "belief tree",
     "successor cache",
+    "recent successors",
     "belief keys",
     "alpha set",
     "belief-value pairs",

@@ -106,6 +106,8 @@ class GrowingMatrix:
     def __init__(self, rows: int, capacity: int = 64):
         self._data = np.empty((rows, capacity))
         self._size = 0
+        # True once shared_view() has handed the buffer out: keep/replace then move first
+        self._shared = False
 
     def __len__(self) -> int:
         return self._size
@@ -132,6 +134,25 @@ class GrowingMatrix:
         """The filled columns (a view)."""
         return self._data[:, : self._size]
 
+    def shared_view(self) -> np.ndarray:
+        """:meth:`view` for a holder that outlives the store's changes (a solver's policy).
+
+        The filled columns are not copied (RockSample_7_8's alpha set: 300 MB); the store
+        stops writing into them instead: :meth:`keep` and :meth:`replace` move to a new
+        buffer first, and :meth:`append` writes only columns past the view.
+
+        Examples
+        --------
+        >>> m = GrowingMatrix(1)
+        >>> m.append(np.array([1.0])); m.append(np.array([2.0]))
+        >>> held = m.shared_view()
+        >>> m.keep(np.array([False, True])); m.append(np.array([3.0]))
+        >>> held.tolist(), m.view().tolist()
+        ([[1.0, 2.0]], [[2.0, 3.0]])
+        """
+        self._shared = True
+        return self.view()
+
     def rows(self, index: np.ndarray, start: int = 0) -> np.ndarray:
         """``view()[index, start:]`` (a gathered copy), cheap because storage is row-major."""
         return self._data[index, start : self._size]
@@ -148,8 +169,13 @@ class GrowingMatrix:
         need: no second matrix of the kept vectors beside the one the caller passes.
         """
         count = columns.shape[1]
-        if columns.shape[0] != self._data.shape[0] or self._fitted_capacity(count) != self.capacity:
+        if (
+            self._shared
+            or columns.shape[0] != self._data.shape[0]
+            or self._fitted_capacity(count) != self.capacity
+        ):
             self._data = np.empty((columns.shape[0], self._fitted_capacity(count)))
+            self._shared = False
         self._data[:, :count] = columns
         self._size = count
 
@@ -160,6 +186,9 @@ class GrowingMatrix:
         moved in blocks of :data:`KEEP_BLOCK_FLOATS` entries.
         """
         mask = np.asarray(mask, dtype=bool)
+        if self._shared:  # a holder still reads these columns: compact into a new buffer
+            self.replace(self._data[:, np.flatnonzero(mask)])
+            return
         kept = np.flatnonzero(mask)
         count = kept.size
         rows = self._data.shape[0]

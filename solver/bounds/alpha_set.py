@@ -112,18 +112,37 @@ class AlphaSet:
         return float(self.vectors_t.view().min())
 
     def policy_fields(self) -> dict[str, np.ndarray]:
-        """The :class:`~solver.policy.alpha.AlphaVectorPolicy` keywords of the set."""
-        vectors, actions = self.policy_arrays()
+        """The :class:`~solver.policy.alpha.AlphaVectorPolicy` keywords of the set.
+
+        The vectors are shared with the set, not copied (:meth:`policy_arrays`).
+        """
+        vectors, actions = self.policy_arrays(share=True)
         return {"vectors": vectors, "actions": actions}
 
     def vectors(self) -> np.ndarray:
         """``(K, |S|)`` copy of the vectors."""
         return self.vectors_t.view()[:, : len(self)].T.copy()
 
-    def policy_arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """``(vectors, actions)``, consistent even after an interrupted :meth:`add`."""
+    def policy_arrays(self, *, share: bool = False) -> tuple[np.ndarray, np.ndarray]:
+        """``(vectors, actions)``, consistent even after an interrupted :meth:`add`.
+
+        With ``share`` the vectors are a ``(K, |S|)`` view of the set's own buffer, not a
+        copy (:meth:`~solver.growing.GrowingMatrix.shared_view`: pruning later moves the set
+        to a new buffer, so the view keeps its values); else a C-ordered copy.
+
+        Examples
+        --------
+        >>> gamma = AlphaSet.of_vectors(np.array([[1.0, 0.0], [0.0, 1.0]]))
+        >>> vectors, actions = gamma.policy_arrays(share=True)
+        >>> _ = gamma.keep(np.array([False, True]))
+        >>> vectors.tolist(), actions.tolist(), gamma.vectors().tolist()
+        ([[1.0, 0.0], [0.0, 1.0]], [0, 1], [[0.0, 1.0]])
+        """
         count = min(len(self.vectors_t), len(self.actions))
-        return self.vectors_t.view()[:, :count].T.copy(), self.actions.view()[:count].copy()
+        actions = self.actions.view()[:count].copy()
+        if share:
+            return self.vectors_t.shared_view()[:, :count].T, actions
+        return self.vectors_t.view()[:, :count].T.copy(), actions
 
     def best(
         self, support: np.ndarray, columns: np.ndarray, start: int = 0

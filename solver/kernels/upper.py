@@ -146,9 +146,11 @@ def compiled_upper_backup() -> Callable[..., Any] | None:
     """The numba-compiled upper backup, or None when numba is not installed."""
     one_i, one_f = np.zeros(1, dtype=np.int64), np.ones(1)
     minus = np.full(1, -1, dtype=np.int64)
+    # the tree's edge actions and stamps are int32 (belief_tree.EDGE_INDEX)
+    edge_i = np.zeros(1, dtype=np.int32)
     return compile_kernel(
         _upper_backup,
-        *(one_i, one_f.copy(), one_i.copy(), np.zeros(1, dtype=np.bool_), one_f, one_f, 1.0, 0.5),
+        *(edge_i, one_f.copy(), edge_i.copy(), np.zeros(1, dtype=np.bool_), one_f, one_f, 1.0, 0.5),
         *(np.ones((1, 1)), one_i, one_f, minus, np.array([0, 1], dtype=np.int64), one_i, one_f),
         *(-one_f, one_i, one_i, minus.copy(), 1, np.zeros(1)),
     )

@@ -20,6 +20,7 @@ True
 
 from __future__ import annotations
 
+import hashlib
 from collections import OrderedDict
 
 import numpy as np
@@ -105,6 +106,13 @@ SUCCESSOR_CACHE_BYTES = 16 * 2**20
 RECENT_SUCCESSORS_BYTES = 32 * 2**20
 
 
+#: Bytes of the digest a belief is found by (:meth:`BeliefTree.find`).
+KEY_DIGEST_BYTES = 16
+#: Integer type of the edge arrays (actions, observations, best alphas, pair stamps, child
+#: ids are all far below 2^31): half the bytes of int64 where edges are many (the waiter:
+#: ~1M edges); the compiled upper backup takes actions and stamps of this type.
+EDGE_INDEX = np.int32
+
 #: A child whose normalised belief is this close (max norm) to its parent's is the parent.
 SELF_LOOP_TOLERANCE = 1e-9
 
@@ -171,16 +179,14 @@ class BeliefTree:
         self.reward_start = GrowingArray(np.int64)  # R(b, .) of expanded nodes, |A| each
         self.rewards = GrowingArray(np.float64)
         # per edge
-        self.edge_action = GrowingArray(np.int64)
+        self.edge_action = GrowingArray(EDGE_INDEX)
         self.edge_probability = GrowingArray(np.float64)
         self.edge_lower = GrowingArray(np.float64)
-        self.edge_best = GrowingArray(np.int64)
+        self.edge_best = GrowingArray(EDGE_INDEX)
         self.edge_upper = GrowingArray(np.float64)
-        self.edge_upper_stamp = GrowingArray(
-            np.int64
-        )  # next pair id to fold in (-1: not evaluated)
-        self.edge_child = GrowingArray(np.int64)
-        self.edge_observation = GrowingArray(np.int64)
+        self.edge_upper_stamp = GrowingArray(EDGE_INDEX)  # next pair id to fold in (-1: new)
+        self.edge_child = GrowingArray(EDGE_INDEX)
+        self.edge_observation = GrowingArray(EDGE_INDEX)
         self.edge_self = GrowingArray(np.bool_)  # the child is the node's own belief
         self._successors: dict[int, PackedSuccessors] = {}
         self._cached_bytes = 0
@@ -197,7 +203,11 @@ class BeliefTree:
     # -- nodes ----------------------------------------------------------------------
     @staticmethod
     def _key(idx: np.ndarray, vals: np.ndarray) -> bytes:
-        return idx.tobytes() + np.round(vals, 9).tobytes()
+        # a 128-bit digest of the support and the rounded values, not the 16 bytes per
+        # entry themselves (TagAvoid: 14 MB of keys); a collision (merging two beliefs) has
+        # probability about n^2 / 2^129, below 1e-26 for a billion nodes
+        text = idx.tobytes() + np.round(vals, 9).tobytes()
+        return hashlib.blake2b(text, digest_size=KEY_DIGEST_BYTES).digest()
 
     def find(self, idx: np.ndarray, vals: np.ndarray) -> int:
         """Node id of the belief, or -1."""
@@ -262,7 +272,7 @@ class BeliefTree:
         self.edge_lower.extend(np.full(m, -np.inf))
         self.edge_best.extend(np.full(m, -1))
         self.edge_upper.extend(np.full(m, np.inf))
-        self.edge_upper_stamp.extend(np.full(m, -1, dtype=np.int64))
+        self.edge_upper_stamp.extend(np.full(m, -1, dtype=EDGE_INDEX))
         loops = self_loops(*self.belief(node), succ)
         self.edge_child.extend(np.where(loops, node, -1))
         self.edge_self.extend(loops)

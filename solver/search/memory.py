@@ -6,7 +6,8 @@ grid, the solver's model view, the initial bounds) and adds up the bytes of the 
 and scipy sparse matrices it finds, counting each buffer once, by its allocated capacity (a
 :class:`~solver.growing.GrowingArray` holds up to a quarter more than it uses); arrays the
 compiled kernels returned (owned by numba, not by numpy) are counted too. The belief tree's
-cache of successor matrices is its own part, and the tree's dict of belief keys (Python
+cache of successor matrices is its own part, so is its cache of the most recently used
+nodes' successors, and the tree's dict of belief keys (Python
 objects) is estimated with ``sys.getsizeof``; other Python objects are not counted. The
 process's peak resident size, which includes the interpreter with numpy, scipy and (once
 loaded) numba, is reported beside them.
@@ -84,9 +85,9 @@ def memory_report(search: object) -> dict[str, int]:
     Returns
     -------
     dict
-        ``{"belief tree", "successor cache", "belief keys", "alpha set", "belief-value pairs",
-        "face grid", "model", "initial bounds", "counted", "peak resident"}`` in bytes;
-        ``counted`` is the sum of the parts.
+        ``{"belief tree", "successor cache", "recent successors", "belief keys", "alpha set",
+        "belief-value pairs", "face grid", "model", "initial bounds", "counted",
+        "peak resident"}`` in bytes; ``counted`` is the sum of the parts.
     """
     seen: set[int] = set()
     tree = getattr(search, "tree", None)
@@ -97,6 +98,7 @@ def memory_report(search: object) -> dict[str, int]:
         "initial bounds": getattr(search, "fib", None),
         "model": getattr(search, "sm", None),
         "successor cache": getattr(tree, "_successors", None),
+        "recent successors": getattr(tree, "_recent", None),
         "belief tree": tree,  # after the model and the cache: it refers to both
     }
     report = {name: _buffer_bytes(part, seen) for name, part in parts.items()}

@@ -26,7 +26,7 @@ def test_the_parts_grow_with_the_search_and_add_up_to_the_counted_total() -> Non
         search.maintain()
     after = memory_report(search)
     parts = ("alpha set", "belief-value pairs", "face grid", "initial bounds", "model")
-    tree_parts = ("belief tree", "successor cache", "belief keys")
+    tree_parts = ("belief tree", "successor cache", "recent successors", "belief keys")
     assert after["counted"] == sum(after[p] for p in (*parts, *tree_parts))
     assert after["belief tree"] > before["belief tree"]
     assert after["successor cache"] > before["successor cache"] > 0  # the root's, then more
