@@ -53,9 +53,13 @@ class GrowingArray:
 
     def _reserve(self, size: int) -> None:
         if size > self._data.size:
-            bigger = np.empty(grown_capacity(size, self._data.size), dtype=self._data.dtype)
-            bigger[: self._size] = self._data[: self._size]
-            self._data = bigger
+            capacity = grown_capacity(size, self._data.size)
+            try:  # in place (realloc) unless a view of the buffer is alive
+                self._data.resize(capacity, refcheck=True)
+            except ValueError:
+                bigger = np.empty(capacity, dtype=self._data.dtype)
+                bigger[: self._size] = self._data[: self._size]
+                self._data = bigger
 
     def append(self, value: float) -> None:
         """Add one value."""
@@ -104,10 +108,17 @@ class GrowingMatrix:
     """
 
     def __init__(self, rows: int, capacity: int = 64):
-        self._data = np.empty((rows, capacity))
+        self._allocate(rows, capacity)
         self._size = 0
         # True once shared_view() has handed the buffer out: keep/replace then move first
         self._shared = False
+        #: Bytes copied into new buffers by growing or shrinking (0 where all was in place).
+        self.copied_bytes = 0
+
+    def _allocate(self, rows: int, capacity: int) -> None:
+        """A fresh buffer: ``_flat`` owns the bytes, ``_data`` is its ``(rows, capacity)`` view."""
+        self._flat = np.empty(rows * capacity)
+        self._data = self._flat.reshape(rows, capacity)
 
     def __len__(self) -> int:
         return self._size
@@ -118,10 +129,36 @@ class GrowingMatrix:
         return int(self._data.shape[1])
 
     def _resize(self, capacity: int) -> None:
-        """Move the filled columns to a buffer of ``capacity`` columns."""
-        bigger = np.empty((self._data.shape[0], capacity))
-        bigger[:, : self._size] = self._data[:, : self._size]
-        self._data = bigger
+        """Move the filled columns to a buffer of ``capacity`` columns.
+
+        The buffer is reallocated in place where nothing else refers to it (``realloc``: a
+        large block is remapped, not copied) and its rows moved apart or together inside
+        it, so growing holds the new buffer only, not the old one beside it (RockSample_7_8:
+        a 350 MB alpha set grew from 280 MB through 630 MB). Where a view of the buffer is
+        alive (a policy's :meth:`shared_view`, a caller's :meth:`view`) it is copied.
+        """
+        rows, old = self._data.shape
+        if not self._shared and rows > 1 and capacity != old:
+            del self._data  # our own view of the buffer would block the reallocation
+            try:
+                if capacity > old:
+                    self._flat.resize(rows * capacity, refcheck=True)
+                    move_rows(self._flat, rows, old, capacity, self._size)
+                else:
+                    move_rows(self._flat, rows, old, capacity, self._size)
+                    self._flat.resize(rows * capacity, refcheck=True)
+            except ValueError:  # a view is alive: the buffer may not move
+                pass
+            else:
+                self._data = self._flat.reshape(rows, capacity)
+                return
+            finally:
+                if not hasattr(self, "_data"):
+                    self._data = self._flat.reshape(rows, old)
+        filled = self._data[:, : self._size]
+        self._allocate(rows, capacity)
+        self._data[:, : self._size] = filled
+        self.copied_bytes += filled.nbytes
 
     def append(self, column: np.ndarray) -> None:
         """Add one column."""
@@ -174,7 +211,7 @@ class GrowingMatrix:
             or columns.shape[0] != self._data.shape[0]
             or self._fitted_capacity(count) != self.capacity
         ):
-            self._data = np.empty((columns.shape[0], self._fitted_capacity(count)))
+            self._allocate(columns.shape[0], self._fitted_capacity(count))
             self._shared = False
         self._data[:, :count] = columns
         self._size = count
@@ -199,3 +236,39 @@ class GrowingMatrix:
         self._size = count
         if self._fitted_capacity(count) != self.capacity:
             self._resize(self._fitted_capacity(count))
+
+
+def move_rows(flat: np.ndarray, rows: int, old: int, new: int, filled: int) -> None:
+    """Move the first ``filled`` entries of each row of a ``(rows, old)`` matrix stored in
+    ``flat`` to where they lie in a ``(rows, new)`` matrix, in place.
+
+    Rows move in blocks that do not overlap their destination (the last rows first when
+    rows move apart, the first ones first when they move together), so no temporary is
+    larger than a block and there are about ``log(rows) / log(new / old)`` blocks.
+
+    Examples
+    --------
+    >>> flat = np.zeros(12); flat[:6] = np.arange(6)  # (3, 2) rows [0 1] [2 3] [4 5]
+    >>> move_rows(flat, 3, 2, 4, 2); flat.reshape(3, 4)[:, :2].tolist()
+    [[0.0, 1.0], [2.0, 3.0], [4.0, 5.0]]
+    >>> move_rows(flat, 3, 4, 3, 2); flat[:9].reshape(3, 3)[:, :2].tolist()
+    [[0.0, 1.0], [2.0, 3.0], [4.0, 5.0]]
+    """
+
+    def move(first: int, last: int) -> None:
+        source = flat[first * old : last * old].reshape(last - first, old)[:, :filled]
+        target = flat[first * new : last * new].reshape(last - first, new)[:, :filled]
+        target[...] = source  # numpy copies through a temporary where the two overlap
+
+    if new > old:  # rows move apart: from the end, block [first, last) ends below last * old
+        last = rows
+        while last > 1:
+            first = min(last - 1, max(1, -(-last * old // new)))
+            move(first, last)
+            last = first
+    elif new < old:  # rows move together: from the start
+        first = 1
+        while first < rows:
+            last = max(first + 1, min(rows, first * old // new))
+            move(first, last)
+            first = last

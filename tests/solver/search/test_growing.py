@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from solver.growing import GROWTH, GrowingArray, GrowingMatrix
+from solver.growing import GROWTH, GrowingArray, GrowingMatrix, move_rows
 
 
 def test_a_growing_array_keeps_its_values_and_over_allocates_by_a_quarter_at_most() -> None:
@@ -54,3 +54,38 @@ def test_after_pruning_most_columns_the_buffer_shrinks() -> None:
     assert matrix.capacity == 64  # the smallest buffer
     matrix.replace(np.ones((3, 10)))
     assert matrix.capacity == 64 and matrix.view().shape == (3, 10)
+
+
+def test_moving_rows_in_place_gives_the_matrix_of_the_new_width() -> None:
+    rng = np.random.default_rng(6)
+    for _ in range(200):
+        rows, old = int(rng.integers(1, 60)), int(rng.integers(1, 40))
+        new = int(rng.integers(1, 50))
+        filled = int(rng.integers(0, min(old, new) + 1))
+        matrix = rng.normal(size=(rows, old))
+        flat = np.full(rows * max(old, new), np.nan)
+        flat[: rows * old] = matrix.ravel()
+        move_rows(flat, rows, old, new, filled)
+        moved = flat[: rows * new].reshape(rows, new)[:, :filled]
+        assert np.array_equal(moved, matrix[:, :filled]), (rows, old, new, filled)
+
+
+def test_a_matrix_grows_and_shrinks_in_its_own_buffer_unless_a_view_is_alive() -> None:
+    rng = np.random.default_rng(7)
+    columns = rng.normal(size=(500, 300))
+    matrix = GrowingMatrix(500, capacity=8)
+    for k in range(300):
+        matrix.append(columns[:, k])
+    assert matrix.copied_bytes == 0  # reallocated, never copied
+    assert np.array_equal(matrix.view(), columns)
+    keep = np.zeros(300, dtype=bool)
+    keep[::10] = True
+    matrix.keep(keep)  # 30 of 300 kept: the buffer shrinks, in place too
+    assert matrix.copied_bytes == 0 and matrix.capacity == 64
+    assert np.array_equal(matrix.view(), columns[:, keep])
+    held = matrix.view()  # alive while the matrix grows: the buffer is copied instead
+    for k in range(100):
+        matrix.append(columns[:, k])
+    assert matrix.copied_bytes > 0
+    assert np.array_equal(held, columns[:, keep])
+    assert np.array_equal(matrix.view(), np.hstack([columns[:, keep], columns[:, :100]]))
