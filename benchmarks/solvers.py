@@ -64,6 +64,7 @@ COLUMNS = [
     ("sarsop_s_to_1pct", 9, ""),
     ("cpp_s_to_1pct", 9, ".2f"),
     ("ratio", 6, ".2f"),
+    ("lower_at_limit", 10, ".6g"),
     ("cpp_lower", 10, ".6g"),
     ("cpp_upper", 10, ".6g"),
     ("cpp_peak_mb", 8, ".0f"),
@@ -343,6 +344,11 @@ def main(argv: list[str] | None = None) -> int:
                 ours, theirs = row.get("s_to_1pct"), row.get("cpp_s_to_1pct")
                 if ours is not None and theirs:
                     row["ratio"] = ours / theirs
+            # the lower bound when the time limit is reached counting what ran before our
+            # clock, as SARSOP's limit counts its initialisation
+            row["lower_at_limit"] = max(
+                (lower for seconds, lower in row["trace"] if seconds <= args.timeout), default=None
+            )
             del row["trace"]
             rows.append(row)
             cells = [_cell(row, key, width, spec) for key, width, spec in COLUMNS]

@@ -1,8 +1,9 @@
 """The lower bound of a MOMDP: alpha vectors kept per value of the fully observed variables.
 
 When a model's observed state variables (``Variable.observed``) are revealed by every
-observation (:func:`compiler.ir.check.unrevealed_observed`) and known at the start, every
-belief the search meets lies on one *slice* ``{s : x(s) = x}`` of the state space, ``x``
+observation (:func:`compiler.ir.check.unrevealed_observed`), and so seen at the start too (the
+search then has a root per value the initial belief gives mass to), every belief the search
+meets lies on one *slice* ``{s : x(s) = x}`` of the state space, ``x``
 the joint value of the observed variables (:class:`~solver.policy.momdp.MomdpLayout`). A
 vector is then needed on its slice only: SARSOP's MOMDP representation (Ong et al., 2010)
 stores ``|Y|`` entries per vector instead of ``|X||Y|``, scans only the vectors of the
@@ -322,6 +323,34 @@ class MomdpAlphaSet:
         }
 
 
+#: With ``momdp=None`` the vectors are split per observed value only on models of at least
+#: this many states. A flat vector built on one slice is the value of its plan on every
+#: other slice too, and the search uses those values; a split vector drops them. Where
+#: vectors are small that knowledge is worth more than the split's savings: TagAvoid.pomdpx
+#: (870 states, 29 robot cells) after 8 s from one robot cell reached a lower bound of
+#: -11.49 split against -5.73 flat. Where they are large the savings win: RockSample_7_8.pomdpx
+#: (12,800 states) after 20 s 21.40 split against 21.24 flat, its alpha set 19 MB against
+#: 328 MB; RockSample_11_11.pomdpx (249,856 states, 2 MB per flat vector) needs the split.
+MOMDP_FROM_STATES = 4096
+
+
+def observed_split(model: Model) -> MomdpLayout | None:
+    """The split by the observed variables, when the model keeps their promise (else None).
+
+    Observed variables revealed by every observation are seen after every step, and at the
+    start too: the search then gives every value of them at ``b0`` a root of its own
+    (:class:`~solver.search.engine.BoundSearch`), and may keep its vectors per value.
+
+    Examples
+    --------
+    >>> from compiler.ir.examples import tiger
+    >>> observed_split(tiger()) is None
+    True
+    """
+    layout = MomdpLayout.of(model)
+    return layout if momdp_refusal(model, layout) is None else None
+
+
 def momdp_refusal(model: Model, layout: MomdpLayout) -> str | None:
     """Why the MOMDP set cannot serve ``model`` (None when it can).
 
@@ -337,9 +366,6 @@ def momdp_refusal(model: Model, layout: MomdpLayout) -> str | None:
         return "the discount is 1 (no finite floor for the plans' values)"
     if unrevealed_observed(model) is not None:
         return "an observed variable is not revealed by every observation"
-    start = np.unique(layout.x[model.b0 > 0])
-    if start.size > 1:
-        return f"the initial belief spans {start.size} values of the observed variables"
     return None
 
 
@@ -354,8 +380,9 @@ def alpha_set_for(
     sm : SolverModel
     blind : numpy.ndarray, shape (|A|, |S|)
     momdp : bool or None
-        None: the MOMDP set whenever :func:`momdp_refusal` finds no reason against it;
-        False: the flat set; True: the MOMDP set, or ValueError with the reason.
+        None: the MOMDP set when :func:`momdp_refusal` finds no reason against it and the
+        model has at least :data:`MOMDP_FROM_STATES` states; False: the flat set; True: the
+        MOMDP set, or ValueError with the reason.
 
     Returns
     -------
@@ -369,7 +396,7 @@ def alpha_set_for(
     >>> type(alpha_set_for(tiger(), sm, blind_lower_bound(sm))).__name__
     'AlphaSet'
     """
-    if momdp is False:
+    if momdp is False or (momdp is None and model.num_states < MOMDP_FROM_STATES):
         return AlphaSet.of_vectors(blind)
     layout = MomdpLayout.of(model)
     refusal = momdp_refusal(model, layout)

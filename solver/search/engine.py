@@ -34,7 +34,7 @@ import scipy.sparse as sp
 from compiler.ir.model import Model
 from solver.bounds.face_grid import FaceGrid
 from solver.bounds.initial import blind_lower_bound, fast_informed_bound
-from solver.bounds.momdp_alpha_set import alpha_set_for
+from solver.bounds.momdp_alpha_set import alpha_set_for, observed_split
 from solver.bounds.sawtooth import SawtoothBound
 from solver.kernels.jit import COMPILED_FROM
 from solver.kernels.sawtooth import compiled_superfluous
@@ -202,7 +202,9 @@ class BoundSearch:
         if face_grid and self.sm.num_states <= EAGER_GRID_STATES:
             self.build_grid()
         self.tree = BeliefTree(self.sm)
-        self.root = self.tree.add_belief(*self.tree.model_beliefs_root())
+        self.split = observed_split(model) if model.observed_variables else None
+        self.roots, self.root_weights = self._roots(*self.tree.model_beliefs_root())
+        self.root = int(self.roots[0])
         self.backups = 0
         self.trials = 0
         self._pairs_after_prune = 0
@@ -214,7 +216,37 @@ class BoundSearch:
         self.timer.add("initial bounds", time.perf_counter() - started)
         self._clock_start = time.perf_counter()
         self._cpu_start = time.process_time()
-        self.backup(self.root)
+        for root in self.roots.tolist():
+            self.backup(root)
+
+    def _roots(self, idx: np.ndarray, vals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The root nodes and their weights: one root, or one per observed value at ``b0``.
+
+        Observed variables that every observation reveals are seen at the start too (as the
+        simulator has it, and SARSOP for a POMDPX), so ``V(b0) = sum_x P(x) V(b0 | x)``: a
+        root per value ``x`` the initial belief gives mass to, weighted by ``P(x)``, whether
+        the vectors are kept split or flat.
+        """
+        if self.split is None:
+            return np.array([self.tree.add_belief(idx, vals)]), np.ones(1)
+        part = self.split.x[idx]
+        roots, weights = [], []
+        for x in np.unique(part):
+            mine = part == x
+            weight = float(vals[mine].sum())
+            roots.append(self.tree.add_belief(idx[mine], vals[mine] / weight))
+            weights.append(weight)
+        return np.array(roots, dtype=np.int64), np.array(weights)
+
+    def trial_root(self) -> int:
+        """The root a trial starts from: the one of largest weighted gap (HSVI's rule)."""
+        if self.roots.size == 1:
+            return self.root
+        for root in self.roots.tolist():
+            self.refresh_lower(root)
+        tree = self.tree
+        gaps = tree.upper.raw[self.roots] - tree.lower.raw[self.roots]
+        return int(self.roots[int(np.argmax(self.root_weights * gaps))])
 
     def load_kernels(self) -> bool:
         """Switch to the compiled kernels (loading numba now); False where numba is missing.
@@ -261,12 +293,13 @@ class BoundSearch:
     # -- bounds at nodes ------------------------------------------------------------
     def lower_root(self) -> float:
         """Lower bound at the initial belief (refreshed with vectors added since its backup)."""
-        self.refresh_lower(self.root)
-        return float(self.tree.lower.raw[self.root])
+        for root in self.roots.tolist():
+            self.refresh_lower(root)
+        return float(self.root_weights @ self.tree.lower.raw[self.roots])
 
     def upper_root(self) -> float:
         """Upper bound at the initial belief."""
-        return float(self.tree.upper.raw[self.root])
+        return float(self.root_weights @ self.tree.upper.raw[self.roots])
 
     def refresh_lower(self, node: int) -> None:
         """Bring the node's lower bound and best alpha up to date with the alpha set."""

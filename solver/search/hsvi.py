@@ -52,9 +52,10 @@ class HSVI(BoundSearch):
         """Descend while the excess uncertainty is positive, then back up the path."""
         tree = self.tree
         gamma = self.sm.discount
-        epsilon = self.improvement_factor * (self.upper_root() - self.lower_root())
-        path = [self.root]
-        node = self.root
+        node = self.trial_root()
+        self.refresh_lower(node)
+        epsilon = self.improvement_factor * float(tree.upper.raw[node] - tree.lower.raw[node])
+        path = [node]
         width = epsilon
         for _depth in range(MAX_DEPTH):
             if _depth:

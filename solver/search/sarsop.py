@@ -131,10 +131,12 @@ class SARSOP(HSVI):
         """One SARSOP trial from the root with propagated targets."""
         tree = self.tree
         gamma = self.sm.discount
-        lower0, upper0 = self.lower_root(), self.upper_root()
+        root = self.trial_root()
+        self.refresh_lower(root)
+        lower0, upper0 = float(tree.lower.raw[root]), float(tree.upper.raw[root])
         epsilon = self.improvement_factor * (upper0 - lower0)
         target_low, target_high = lower0, lower0 + epsilon
-        node, path, width = self.root, [self.root], epsilon
+        node, path, width = root, [root], epsilon
         for depth in range(MAX_DEPTH):
             if depth:
                 self.backup(node)
@@ -192,8 +194,8 @@ class SARSOP(HSVI):
         """Backed-up nodes reachable through actions with ``Q_U(b, a) >= L(b)``."""
         tree = self.tree
         seen = np.zeros(len(tree), dtype=bool)
-        seen[self.root] = True
-        frontier = np.array([self.root], dtype=np.int64)
+        seen[self.roots] = True
+        frontier = self.roots.copy()
         while frontier.size:
             frontier = frontier[
                 (tree.edge_start.raw[frontier] >= 0) & (tree.visits.raw[frontier] > 0)

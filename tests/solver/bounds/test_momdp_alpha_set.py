@@ -10,12 +10,12 @@ from compiler.ir.model import Model
 from compiler.ir.space import FactoredSpace, Variable
 from solver.bounds.alpha_set import AlphaSet
 from solver.bounds.initial import blind_lower_bound
-from solver.bounds.momdp_alpha_set import MomdpAlphaSet, alpha_set_for
+from solver.bounds.momdp_alpha_set import MOMDP_FROM_STATES, MomdpAlphaSet, alpha_set_for
 from solver.exact import exact_value_iteration
 from solver.kernels.solver_model import SolverModel
 from solver.policy.alpha import AlphaVectorPolicy
 from solver.search.sarsop import SARSOP
-from solver.simulation import simulate
+from solver.simulation import initial_value, simulate
 
 
 def random_momdp(
@@ -73,7 +73,7 @@ def test_a_slice_backup_is_the_flat_backup_on_the_slice(hidden_first: bool) -> N
     model = random_momdp(3, 4, 2, seed=1, hidden_first=hidden_first)
     sm = SolverModel(model)
     blind = blind_lower_bound(sm)
-    flat, split = AlphaSet.of_vectors(blind), alpha_set_for(model, sm, blind)
+    flat, split = AlphaSet.of_vectors(blind), alpha_set_for(model, sm, blind, momdp=True)
     assert isinstance(split, MomdpAlphaSet)
     rng = np.random.default_rng(0)
     for _ in range(3):  # grow both sets with the same arbitrary (valid) vectors
@@ -126,7 +126,7 @@ def test_momdp_and_flat_searches_give_the_same_bounds(seed: int, hidden_first: b
 
 def test_the_momdp_policy_scores_by_slice_and_survives_a_round_trip(tmp_path) -> None:
     model = random_momdp(3, 4, 2, seed=5, hidden_first=True)
-    search = SARSOP(model)
+    search = SARSOP(model, momdp=True)
     policy = search.run(timeout=5.0, target_gap=1e-3)
     assert policy.layout is not None and policy.vectors.shape[1] == 4
     assert policy.value(model.b0) == pytest.approx(policy.lower)
@@ -161,18 +161,40 @@ def test_the_momdp_policy_scores_by_slice_and_survives_a_round_trip(tmp_path) ->
     assert run.mean <= policy.upper + run.ci95 + run.truncation
 
 
-def test_the_set_is_flat_where_the_model_does_not_allow_a_split() -> None:
+@pytest.mark.parametrize("momdp", [True, False])
+def test_an_initial_belief_over_several_observed_values_gets_a_root_for_each(momdp: bool) -> None:
+    model = random_momdp(3, 3, 2, seed=6)
+    spread = Model(
+        model.states, model.actions, model.observations, model.T, model.O, model.R,
+        b0=np.random.default_rng(1).dirichlet(np.ones(model.num_states)),
+        discount=model.discount,
+    )  # fmt: skip
+    search = SARSOP(spread, momdp=momdp)
+    assert isinstance(search.gamma, MomdpAlphaSet) is momdp and search.roots.size == 3
+    weights = [spread.b0[search.split.x == x].sum() for x in range(3)]
+    assert search.root_weights.tolist() == pytest.approx(weights)
+    policy = search.run(timeout=20.0, target_gap=1e-3)
+    assert policy.upper - policy.lower <= 1e-3
+    # the robot sees x at the start: the value is the P(x)-weighted sum of the roots'
+    roots = search.tree.lower.raw[search.roots]
+    assert policy.lower == pytest.approx(float(search.root_weights @ roots))
+    assert initial_value(spread, policy) == pytest.approx(policy.lower, abs=1e-9)
+    if momdp:  # a split policy knows the parts of a belief itself
+        assert policy.value(spread.b0) == pytest.approx(policy.lower, abs=1e-9)
+    # and the simulator, which shows the robot x at the start, agrees
+    run = simulate(spread, policy, episodes=3000, seed=1)
+    slack = run.ci95 + run.truncation
+    assert policy.lower - slack <= run.mean <= policy.upper + slack
+
+
+def test_the_set_is_flat_where_the_model_does_not_allow_a_split_or_is_small() -> None:
     model = random_momdp(2, 3, 2, seed=6)
     sm = SolverModel(model)
     blind = blind_lower_bound(sm)
     assert isinstance(alpha_set_for(model, sm, blind, momdp=False), AlphaSet)
-    spread = Model(
-        model.states, model.actions, model.observations, model.T, model.O, model.R,
-        b0=np.full(model.num_states, 1 / model.num_states), discount=model.discount,
-    )  # fmt: skip
-    assert isinstance(alpha_set_for(spread, SolverModel(spread), blind), AlphaSet)
-    with pytest.raises(ValueError, match="initial belief spans 2 values"):
-        alpha_set_for(spread, SolverModel(spread), blind, momdp=True)
+    assert model.num_states < MOMDP_FROM_STATES
+    assert isinstance(alpha_set_for(model, sm, blind), AlphaSet)
+    assert isinstance(alpha_set_for(model, sm, blind, momdp=True), MomdpAlphaSet)
     with pytest.raises(ValueError, match="no state variable is marked observed"):
         sm_tiger = SolverModel(tiger())
         alpha_set_for(tiger(), sm_tiger, blind_lower_bound(sm_tiger), momdp=True)
@@ -181,7 +203,7 @@ def test_the_set_is_flat_where_the_model_does_not_allow_a_split() -> None:
 def test_pruning_never_empties_a_slice() -> None:
     model = random_momdp(3, 2, 2, seed=7)
     sm = SolverModel(model)
-    gamma = alpha_set_for(model, sm, blind_lower_bound(sm))
+    gamma = alpha_set_for(model, sm, blind_lower_bound(sm), momdp=True)
     count = len(gamma)  # 2 blind vectors on each of 3 slices
     assert gamma.keep(np.zeros(count, dtype=bool)) == count - 3
     assert sorted(gamma.vector_x.view().tolist()) == [0, 1, 2]

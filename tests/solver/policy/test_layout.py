@@ -103,18 +103,21 @@ def test_solve_writes_the_layout_the_model_file_needs(
     assert policy.vectors.shape[1] == model.num_states
 
 
+@pytest.mark.parametrize("split", [False, True])
 def test_both_layouts_read_back_to_the_same_values_where_the_battery_is_known(
-    delivery: dict[str, Path], tmp_path: Path
+    delivery: dict[str, Path], tmp_path: Path, split: bool
 ) -> None:
     model = compile_file(DELIVERY)
-    policy = solve(model, "sarsop", timeout=1.0, seed=0)
+    # delivery is small, so the search keeps flat vectors unless asked to split them per
+    # battery level (solver.bounds.momdp_alpha_set.MOMDP_FROM_STATES)
+    policy = solve(model, "sarsop", timeout=1.0, seed=0, momdp=split or None)
+    assert (policy.layout is not None) is split
     for layout in ("flat", "momdp"):
         save_policy(policy, tmp_path / f"{layout}.policy", model, layout=layout)
     flat = load_policy(tmp_path / "flat.policy", model)
     momdp = load_policy(tmp_path / "momdp.policy", model)
-    # the search keeps delivery's vectors per battery level (MOMDP); the flat file holds
-    # them over all states, the floor min R / (1 - discount) on the other levels
-    assert policy.layout is not None
+    # a split policy's flat file holds its vectors over all states, the floor
+    # min R / (1 - discount) on the other battery levels
     floor = float(model.R.min()) / (1.0 - model.discount)
     assert np.array_equal(flat.vectors, policy.flat_vectors(floor))
     battery = model.states.decode(np.arange(model.num_states))[:, model.states.position("battery")]
