@@ -104,6 +104,11 @@ SUCCESSOR_CACHE_BYTES = 16 * 2**20
 #: (RockSample_11_11: ~400 kB per node, 2.3 ms to rebuild) every trial step rebuilt them 3
 #: times (10,526 rebuilds for 3,774 backups, 60% of the search).
 RECENT_SUCCESSORS_BYTES = 32 * 2**20
+#: ... and at most this many nodes: a trial's own path is what is asked for again (TagAvoid,
+#: 67k backups, and the waiter, 73k: 4 MB of recent successors rebuild under 1% more than
+#: 32 MB), so small nodes do not fill the whole budget (RockSample_11_11's ~80 nodes of
+#: 400 kB still do).
+RECENT_SUCCESSORS_NODES = 128
 
 
 #: Bytes of the digest a belief is found by (:meth:`BeliefTree.find`).
@@ -320,7 +325,10 @@ class BeliefTree:
             return
         self._recent[node] = succ
         self._recent_bytes += size
-        while self._recent_bytes > RECENT_SUCCESSORS_BYTES:
+        while (
+            self._recent_bytes > RECENT_SUCCESSORS_BYTES
+            or len(self._recent) > RECENT_SUCCESSORS_NODES
+        ):
             _, dropped = self._recent.popitem(last=False)
             self._recent_bytes -= _successors_bytes(dropped)
 
