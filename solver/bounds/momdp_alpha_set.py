@@ -90,6 +90,7 @@ class MomdpAlphaSet:
         self.floor = float(floor)
         self._vectors: list[GrowingMatrix | None] = [None] * self.num_x
         self._ids: list[GrowingArray | None] = [None] * self.num_x
+        self._oldest = np.full(self.num_x, -1, dtype=np.int64)  # each slice's first vector
         self.actions = GrowingArray(np.int64)
         self.vector_x = GrowingArray(np.int64)
         self.vector_column = GrowingArray(np.int64)
@@ -127,6 +128,8 @@ class MomdpAlphaSet:
             self._vectors[x] = GrowingMatrix(self.num_y, SLICE_CAPACITY)
             self._ids[x] = GrowingArray(np.int64)
         position = len(self.actions)
+        if not len(self._ids[x]):
+            self._oldest[x] = position
         self.vector_column.append(len(self._vectors[x]))
         self._vectors[x].append(alpha)
         self._ids[x].append(position)
@@ -262,10 +265,9 @@ class MomdpAlphaSet:
         missing = np.flatnonzero(vector < 0)
         if missing.size:
             target = self.state_x[step.successors[step.obs_rows[missing]]]
-            vector[missing] = [
-                fallback if self.vector_x.raw[fallback] == t else int(self._ids[t].raw[0])
-                for t in target.tolist()
-            ]
+            vector[missing] = np.where(
+                target == self.vector_x.raw[fallback], fallback, self._oldest[target]
+            )
         values = np.empty(vector.size)
         hidden = self.state_y[step.successors[step.obs_rows]]
         for k in np.unique(vector):
@@ -282,7 +284,7 @@ class MomdpAlphaSet:
 
     # -- pruning and output -------------------------------------------------------------
     def keep(self, mask: np.ndarray) -> int:
-        """Keep the vectors where ``mask`` holds (and each slice's best-kept oldest one)."""
+        """Keep the vectors where ``mask`` holds; a slice left with none keeps its oldest."""
         mask = np.array(mask, dtype=bool)
         for ids in self._ids:
             if ids is not None and len(ids) and not mask[ids.view()].any():
@@ -300,6 +302,7 @@ class MomdpAlphaSet:
             survivors = ids.view()[kept]
             column[survivors] = np.arange(survivors.size)
             ids.replace(renumbered[survivors])
+            self._oldest[x] = renumbered[survivors[0]]
         self.vector_column.replace(column[mask])
         self.actions.replace(self.actions.view()[mask])
         self.vector_x.replace(self.vector_x.view()[mask])

@@ -182,7 +182,28 @@ class AlphaVectorPolicy:
         if self.layout is None:
             return np.argmax(np.asarray(beliefs @ self.vectors.T), axis=1)
         rows = sp.csr_matrix(beliefs)
-        return np.array([self.best_vector(rows[i].toarray().ravel()) for i in range(rows.shape[0])])
+        rows.eliminate_zeros()
+        best = np.empty(rows.shape[0], dtype=np.int64)
+        # rows on one observed value (all of them, in a simulation) are scored together
+        xs = self.layout.x[rows.indices]
+        starts = rows.indptr[:-1]
+        filled = np.diff(rows.indptr) > 0
+        low = np.full(rows.shape[0], -1)
+        high = np.full(rows.shape[0], -2)
+        low[filled] = np.minimum.reduceat(xs, starts[filled])
+        high[filled] = np.maximum.reduceat(xs, starts[filled])
+        for x in np.unique(low[low == high]):
+            mine = np.flatnonzero((low == x) & (high == x))
+            states = np.flatnonzero(self.layout.x == x)
+            order = states[np.argsort(self.layout.y[states])]
+            candidates = self._by_x[int(x)]
+            if candidates.size == 0:
+                raise ValueError(f"the policy has no vector for observed index {x}")
+            scores = np.asarray(rows[mine][:, order] @ self.vectors[candidates].T)
+            best[mine] = candidates[np.argmax(scores, axis=1)]
+        for i in np.flatnonzero(low != high):  # spread over several values (or empty)
+            best[i] = self.best_vector(rows[i].toarray().ravel())
+        return best
 
     def flat_vectors(self, floor: float) -> np.ndarray:
         """The vectors over all ``|S|`` states, ``floor`` outside a MOMDP vector's own part.

@@ -34,7 +34,7 @@ import scipy.sparse as sp
 from compiler.ir.model import Model
 from solver.bounds.face_grid import FaceGrid
 from solver.bounds.initial import blind_lower_bound, fast_informed_bound
-from solver.bounds.momdp_alpha_set import alpha_set_for, observed_split
+from solver.bounds.momdp_alpha_set import MomdpAlphaSet, alpha_set_for, observed_split
 from solver.bounds.sawtooth import SawtoothBound
 from solver.kernels.jit import COMPILED_FROM
 from solver.kernels.sawtooth import compiled_superfluous
@@ -202,7 +202,11 @@ class BoundSearch:
         if face_grid and self.sm.num_states <= EAGER_GRID_STATES:
             self.build_grid()
         self.tree = BeliefTree(self.sm)
-        self.split = observed_split(model) if model.observed_variables else None
+        # the MOMDP set has tested the split already (unrevealed_observed: 0.1 s on 250k states)
+        if isinstance(self.gamma, MomdpAlphaSet):
+            self.split = self.gamma.layout
+        else:
+            self.split = observed_split(model) if model.observed_variables else None
         self.roots, self.root_weights = self._roots(*self.tree.model_beliefs_root())
         self.root = int(self.roots[0])
         self.backups = 0

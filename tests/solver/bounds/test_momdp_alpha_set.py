@@ -151,6 +151,9 @@ def test_the_momdp_policy_scores_by_slice_and_survives_a_round_trip(tmp_path) ->
         0.3 * policy.value(beliefs[0]) + 0.7 * policy.value(beliefs[2])
     )
     assert policy.action(mixed) == policy.action(beliefs[2])
+    # scored in a batch, one-slice rows together and spread ones alone, as one by one
+    batch = np.array([beliefs[1], mixed, beliefs[0], beliefs[2], beliefs[1]])
+    assert policy.best_vectors(batch).tolist() == [policy.best_vector(b) for b in batch]
     policy.save(tmp_path / "p.npz")
     again = AlphaVectorPolicy.load(tmp_path / "p.npz")
     assert again.vector_x.tolist() == policy.vector_x.tolist()
