@@ -80,13 +80,15 @@ class AlphaSet:
         child_best: np.ndarray,
         fallback: int,
         support: np.ndarray,
+        vals: np.ndarray | None = None,
     ) -> np.ndarray:
         """The backed-up vector of ``action`` at a belief on ``support``, in this set's form.
 
         ``child_best[k]`` is the position of the vector best at the child ``(child_actions[k],
         child_observations[k])``; observations without a child use ``fallback`` (see
-        :meth:`~solver.kernels.solver_model.SolverModel.backup_from_children`). Here the
-        vector covers every state; ``support`` matters to the MOMDP set only.
+        :meth:`~solver.kernels.solver_model.SolverModel.backup_from_children`), the vector best
+        at the belief ``(support, vals)``. Here the vector covers every state; ``support``
+        and ``vals`` matter to the MOMDP set only.
         """
         return sm.backup_from_children(
             action, self.vectors_t.view(), child_actions, child_observations, child_best, fallback
@@ -160,6 +162,14 @@ class AlphaSet:
         scores = columns.T @ block  # (m, K')
         best = np.argmax(scores, axis=1)
         return scores[np.arange(scores.shape[0]), best], best + start
+
+    def newest(self, states: np.ndarray) -> np.ndarray:
+        """Position of the newest vector that can score a belief holding each of ``states``.
+
+        A node refreshed when the set had ``n`` vectors needs no new refresh while this is
+        below ``n``. Every flat vector scores every belief: ``len(self) - 1`` for each.
+        """
+        return np.full(np.size(states), len(self.actions) - 1, dtype=np.int64)
 
     def values(self, support: np.ndarray, vals: np.ndarray) -> np.ndarray:
         """``alpha . b`` for every vector at the sparse belief ``(support, vals)``."""

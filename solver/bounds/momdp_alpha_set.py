@@ -91,6 +91,7 @@ class MomdpAlphaSet:
         self._vectors: list[GrowingMatrix | None] = [None] * self.num_x
         self._ids: list[GrowingArray | None] = [None] * self.num_x
         self._oldest = np.full(self.num_x, -1, dtype=np.int64)  # each slice's first vector
+        self._newest = np.full(self.num_x, -1, dtype=np.int64)  # and its last
         self.actions = GrowingArray(np.int64)
         self.vector_x = GrowingArray(np.int64)
         self.vector_column = GrowingArray(np.int64)
@@ -130,6 +131,7 @@ class MomdpAlphaSet:
         position = len(self.actions)
         if not len(self._ids[x]):
             self._oldest[x] = position
+        self._newest[x] = position
         self.vector_column.append(len(self._vectors[x]))
         self._vectors[x].append(alpha)
         self._ids[x].append(position)
@@ -175,16 +177,32 @@ class MomdpAlphaSet:
             return value, position
         xs = self.state_x[support]
         if xs[0] == xs[-1] and (xs == xs[0]).all():
-            groups = [(int(xs[0]), np.arange(xs.size), np.arange(m))]
-        else:
-            column_x = xs[np.argmax(columns > 0, axis=0)]
-            groups = [
-                (int(x), np.flatnonzero(xs == x), np.flatnonzero(column_x == x))
-                for x in np.unique(column_x)
-            ]
-        for x, rows, cols in groups:
-            found = self._scores(x, self.state_y[support[rows]], columns[np.ix_(rows, cols)], start)
+            x = int(xs[0])
+            if self._newest[x] >= start:
+                found = self._scores(x, self.state_y[support], columns, start)
+                if found is not None:
+                    value[:], position[:] = found
+            return value, position
+        # the children of a belief lie on a few slices: order rows and columns by slice,
+        # then each slice is one block of the reordered matrix (views, no fancy indexing)
+        column_x = xs[np.argmax(columns > 0, axis=0)]
+        row_order = np.argsort(xs, kind="stable")
+        col_order = np.argsort(column_x, kind="stable")
+        xs, column_x = xs[row_order], column_x[col_order]
+        hidden = self.state_y[support[row_order]]
+        block = columns[row_order][:, col_order]
+        slices = np.unique(column_x)
+        row_cuts = np.searchsorted(xs, slices).tolist() + [xs.size]
+        col_cuts = np.searchsorted(column_x, slices).tolist() + [m]
+        row_ends = np.searchsorted(xs, slices, side="right").tolist()
+        for k, x in enumerate(slices.tolist()):
+            if self._newest[x] < start:
+                continue
+            lo, hi = row_cuts[k], row_ends[k]
+            c_lo, c_hi = col_cuts[k], col_cuts[k + 1]
+            found = self._scores(x, hidden[lo:hi], block[lo:hi, c_lo:c_hi], start)
             if found is not None:
+                cols = col_order[c_lo:c_hi]
                 value[cols], position[cols] = found
         return value, position
 
@@ -206,6 +224,14 @@ class MomdpAlphaSet:
             if found is not None:
                 value[rows], position[rows] = found
         return value, position
+
+    def newest(self, states: np.ndarray) -> np.ndarray:
+        """Position of the newest vector on the slice of each of ``states`` (-1: none).
+
+        A node refreshed when the set had ``n`` vectors needs no new refresh while its
+        slice's newest is below ``n``: vectors added to other slices cannot score it.
+        """
+        return self._newest[self.state_x[states]]
 
     def value_at(self, alpha: np.ndarray, support: np.ndarray, vals: np.ndarray) -> float:
         """``alpha . b`` of a vector from :meth:`backup` at the belief ``(support, vals)``."""
@@ -248,13 +274,19 @@ class MomdpAlphaSet:
         child_best: np.ndarray,
         fallback: int,
         support: np.ndarray,
+        vals: np.ndarray | None = None,
     ) -> np.ndarray:
         """The backed-up vector of ``action`` on the slice of ``support`` (shape ``(|Y|,)``).
 
         ``alpha(y) = R(s,a) + discount sum_s' T_a(s,s') sum_o O_a(s',o) alpha_o(y(s'))`` for the
         slice's states ``s``, ``alpha_o`` the vector best at the child of observation ``o``
-        (``child_best``). An observation without a child takes ``fallback`` (the parent's best
-        vector) when that lies on the successor's slice, else the slice's oldest vector.
+        (``child_best``). An observation without a child (one the belief ``(support, vals)``
+        cannot see, but other states of the slice can) takes, as SARSOP's
+        ``BackupAlphaPlaneMOMDP`` does, the vector of the successor's slice best at the
+        belief's own hidden part: a plan that is good around the belief, where the slice's
+        oldest (blind) vector would make the new vector useless away from its support.
+        Without ``vals``: ``fallback`` (the parent's best vector) when that lies on the
+        successor's slice, else the slice's oldest vector.
         """
         x = self.slice_of(support)
         step = self._step(sm, x, action)
@@ -265,9 +297,16 @@ class MomdpAlphaSet:
         missing = np.flatnonzero(vector < 0)
         if missing.size:
             target = self.state_x[step.successors[step.obs_rows[missing]]]
-            vector[missing] = np.where(
-                target == self.vector_x.raw[fallback], fallback, self._oldest[target]
-            )
+            if vals is None:
+                vector[missing] = np.where(
+                    target == self.vector_x.raw[fallback], fallback, self._oldest[target]
+                )
+            else:
+                hidden = self.state_y[support][:, None]
+                for t in np.unique(target).tolist():
+                    found = self._scores(t, hidden[:, 0], vals[:, None], 0)
+                    best = self._oldest[t] if found is None else found[1][0]
+                    vector[missing[target == t]] = best
         values = np.empty(vector.size)
         hidden = self.state_y[step.successors[step.obs_rows]]
         for k in np.unique(vector):
@@ -303,6 +342,7 @@ class MomdpAlphaSet:
             column[survivors] = np.arange(survivors.size)
             ids.replace(renumbered[survivors])
             self._oldest[x] = renumbered[survivors[0]]
+            self._newest[x] = renumbered[survivors[-1]]
         self.vector_column.replace(column[mask])
         self.actions.replace(self.actions.view()[mask])
         self.vector_x.replace(self.vector_x.view()[mask])

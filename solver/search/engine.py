@@ -209,6 +209,10 @@ class BoundSearch:
             self.split = observed_split(model) if model.observed_variables else None
         self.roots, self.root_weights = self._roots(*self.tree.model_beliefs_root())
         self.root = int(self.roots[0])
+        self._roots_seen = np.zeros(self.roots.size, dtype=np.int64)
+        self._roots_epoch = self.gamma.epoch
+        self._last_root = self.root
+        self._root_children: list[np.ndarray] | None = None
         self.backups = 0
         self.trials = 0
         self._pairs_after_prune = 0
@@ -242,15 +246,45 @@ class BoundSearch:
             weights.append(weight)
         return np.array(roots, dtype=np.int64), np.array(weights)
 
+    def back_up_other_roots(self) -> None:
+        """After a trial, the lower-bound backup of every root it did not start from.
+
+        As SARSOP does (``backupLBonly`` at each root when a trial ends): a root's new vector
+        is built from its children's current best vectors, which the trials keep improving,
+        so every observed value at ``b0`` gains from every trial at the price of one lower
+        backup per root.
+        """
+        if self.roots.size == 1:
+            return
+        tree, gamma = self.tree, self.gamma
+        if self._root_children is None:  # a root's children never change
+            self._root_children = [np.unique(tree.expand(r).support) for r in self.roots]
+        for root, children in zip(self.roots.tolist(), self._root_children, strict=True):
+            if root == self._last_root or tree.upper.raw[root] <= tree.lower.raw[root]:
+                continue
+            unchanged = tree.lower_epoch.raw[root] == gamma.epoch and (
+                gamma.newest(children).max() < tree.lower_stamp.raw[root]
+            )
+            if not unchanged:  # else no child can have a new best vector: the same backup
+                self.backup_lower(root)
+
     def trial_root(self) -> int:
-        """The root a trial starts from: the one of largest weighted gap (HSVI's rule)."""
+        """The root a trial starts from: the next one with a gap, in turn (as SARSOP does).
+
+        Taking the root of largest weighted gap instead (HSVI's rule) sent TagAvoid.pomdpx's
+        trials to few of its 29 robot cells: 1% of SARSOP's bound after 11.7 s, not 9.8 s
+        (flat), and not within 12 s (split) instead of 8.4 s.
+        """
         if self.roots.size == 1:
             return self.root
-        for root in self.roots.tolist():
-            self.refresh_lower(root)
+        self.refresh_roots()
         tree = self.tree
         gaps = tree.upper.raw[self.roots] - tree.lower.raw[self.roots]
-        return int(self.roots[int(np.argmax(self.root_weights * gaps))])
+        k = (int(np.flatnonzero(self.roots == self._last_root)[0]) + 1) % self.roots.size
+        order = np.roll(np.arange(self.roots.size), -k)
+        open_ = order[gaps[order] > 0]
+        self._last_root = int(self.roots[open_[0] if open_.size else k])
+        return self._last_root
 
     def load_kernels(self) -> bool:
         """Switch to the compiled kernels (loading numba now); False where numba is missing.
@@ -297,9 +331,30 @@ class BoundSearch:
     # -- bounds at nodes ------------------------------------------------------------
     def lower_root(self) -> float:
         """Lower bound at the initial belief (refreshed with vectors added since its backup)."""
-        for root in self.roots.tolist():
-            self.refresh_lower(root)
+        self.refresh_roots()
         return float(self.root_weights @ self.tree.lower.raw[self.roots])
+
+    def refresh_roots(self) -> None:
+        """:meth:`refresh_lower` of every root (one batched refresh where there are many).
+
+        With a root per observed value, the roots are refreshed after every trial (the
+        history, the next trial's root) but backed up only when a trial starts there: their
+        own stamps (``_roots_seen``) skip the roots no vector since their last refresh can
+        score, as a vector on another slice cannot.
+        """
+        if self.roots.size == 1:
+            self.refresh_lower(self.root)
+            return
+        tree, gamma, roots = self.tree, self.gamma, self.roots
+        if self._roots_epoch != gamma.epoch:
+            self._roots_seen[:] = 0
+            self._roots_epoch = gamma.epoch
+        current = tree.lower_epoch.raw[roots] == gamma.epoch
+        seen = np.where(current, np.maximum(self._roots_seen, tree.lower_stamp.raw[roots]), -1)
+        stale = seen <= gamma.newest(tree.indices.raw[tree.ptr.raw[roots]])
+        if stale.any():
+            self.refresh_lower_many(roots[stale])
+        self._roots_seen[:] = len(gamma)
 
     def upper_root(self) -> float:
         """Upper bound at the initial belief."""
@@ -311,9 +366,9 @@ class BoundSearch:
         if tree.lower_epoch.raw[node] != gamma.epoch:
             self._restart_lower(np.array([node]))
         start = int(tree.lower_stamp.raw[node])
-        if start >= len(gamma):
-            return
         idx, vals = tree.belief(node)
+        if start > gamma.newest(idx[:1])[0]:
+            return
         value, best = gamma.best(idx, vals[:, None], start)
         if value[0] > tree.lower.raw[node]:
             tree.lower.raw[node] = value[0]
@@ -349,6 +404,7 @@ class BoundSearch:
                 edge_best,
                 int(tree.best_alpha.raw[node]),
                 idx,
+                vals,
             )
             new_value = gamma.value_at(alpha, idx, vals)
             if new_value > tree.lower.raw[node] + IMPROVEMENT:
@@ -594,7 +650,8 @@ class BoundSearch:
         """:meth:`refresh_lower` of many nodes, as a few sparse-times-dense products."""
         tree, gamma = self.tree, self.gamma
         self._restart_lower(nodes[tree.lower_epoch.raw[nodes] != gamma.epoch])
-        todo = nodes[tree.lower_stamp.raw[nodes] < len(gamma)]
+        first_states = tree.indices.raw[tree.ptr.raw[nodes]]
+        todo = nodes[tree.lower_stamp.raw[nodes] <= gamma.newest(first_states)]
         lengths = tree.ptr.raw[todo + 1] - tree.ptr.raw[todo]
         # the mean support times |Gamma| bounds a chunk's block on average (the union of
         # the supports is at most the sum of their lengths)
@@ -644,13 +701,14 @@ class BoundSearch:
     def record(self, *, report: bool = True) -> None:
         """Append the root bounds to the history and (unless ``report`` is False) report them."""
         seconds = self.elapsed()
-        self.history.record(seconds, self.lower_root(), self.upper_root())
+        lower, upper = self.lower_root(), self.upper_root()
+        self.history.record(seconds, lower, upper)
         if report and self.progress is not None:
             self.progress(
                 ProgressEvent(
                     seconds,
-                    self.lower_root(),
-                    self.upper_root(),
+                    lower,
+                    upper,
                     alphas=len(self.gamma),
                     beliefs=len(self.tree),
                     trials=self.trials,
@@ -673,6 +731,7 @@ class BoundSearch:
             ):
                 self.trial()
                 self.trials += 1
+                self.back_up_other_roots()
                 self.maintain()
                 self.record()
                 cpu = time.process_time() - self._cpu_start

@@ -19,13 +19,20 @@ from solver.simulation import initial_value, simulate
 
 
 def random_momdp(
-    num_x: int, num_y: int, num_actions: int, *, seed: int, hidden_first: bool = False
+    num_x: int,
+    num_y: int,
+    num_actions: int,
+    *,
+    seed: int,
+    hidden_first: bool = False,
+    local: bool = False,
 ):
     """A random MOMDP: an observed variable ``x`` (revealed by the observation) and a hidden
     one ``y`` seen through noise; transitions of both depend on the whole state.
 
     With ``hidden_first`` the hidden variable is declared first, so a slice's states are
-    strided, not contiguous, in the flat order.
+    strided, not contiguous, in the flat order. With ``local``, ``x`` moves only to ``x`` or
+    ``x + 1`` (mod ``num_x``), as a robot moves between neighbouring cells.
     """
     rng = np.random.default_rng(seed)
     observed = Variable("x", tuple(f"x{i}" for i in range(num_x)), observed=True)
@@ -44,7 +51,9 @@ def random_momdp(
         # sparse rows: each state reaches 3 successors
         t = np.zeros((n, n))
         for s in range(n):
-            t[s, rng.choice(n, size=3, replace=False)] = rng.dirichlet(np.ones(3))
+            near = (x_of == x_of[s]) | (x_of == (x_of[s] + 1) % num_x)
+            reachable = np.flatnonzero(near) if local else np.arange(n)
+            t[s, rng.choice(reachable, size=3, replace=False)] = rng.dirichlet(np.ones(3))
         transitions.append(t)
         o = np.zeros((n, num_x * num_z))
         for s in range(n):
@@ -91,6 +100,32 @@ def test_a_slice_backup_is_the_flat_backup_on_the_slice(hidden_first: bool) -> N
         got = split.backup(sm, 1, np.full(obs.size, 1), obs, chosen, split_zero, states)
         want = flat.backup(sm, 1, np.full(obs.size, 1), obs, np.zeros(obs.size, int), 0, states)
         assert got == pytest.approx(want[states], abs=1e-12)
+
+
+def test_an_unseen_observation_takes_the_successor_slice_vector_best_at_the_belief() -> None:
+    model = random_momdp(3, 4, 2, seed=2)
+    sm = SolverModel(model)
+    split = alpha_set_for(model, sm, blind_lower_bound(sm), momdp=True)
+    rng = np.random.default_rng(3)
+    for x in range(split.num_x):  # a second, better vector on every slice
+        states = split.states_of[x]
+        split.add(rng.uniform(0.0, 1.0, states.size), 0, states[:1])
+    states = split.states_of[0]
+    support, vals = states[:2], np.array([0.25, 0.75])  # a belief on two of slice 0's states
+    no_children = np.array([], dtype=np.int64)
+    oldest = split.backup(sm, 1, no_children, no_children, no_children, 0, support)
+    best = split.backup(sm, 1, no_children, no_children, no_children, 0, support, vals)
+    # by hand: every successor s' is worth the vector of its slice best at the belief's
+    # own hidden part, alpha_{x(s')}(y(s')); the observations of s' sum to one
+    onward = np.empty(model.num_states)
+    for t in range(split.num_x):
+        _, position = split.best(split.states_of[t][split.state_y[support]], vals[:, None])
+        column = split._vectors[t].view()[:, split.vector_column.raw[position[0]]]
+        onward[split.states_of[t]] = column
+    want = model.R[states, 1] + model.discount * (model.T[1].toarray()[states] @ onward)
+    assert best == pytest.approx(want, abs=1e-12)
+    # the better vectors (entries >= 0) beat the blind ones (< 0) everywhere
+    assert np.all(best > oldest)
 
 
 def _converged_bounds(model: Model, momdp: bool, gap: float) -> tuple[float, float]:
@@ -166,12 +201,7 @@ def test_the_momdp_policy_scores_by_slice_and_survives_a_round_trip(tmp_path) ->
 
 @pytest.mark.parametrize("momdp", [True, False])
 def test_an_initial_belief_over_several_observed_values_gets_a_root_for_each(momdp: bool) -> None:
-    model = random_momdp(3, 3, 2, seed=6)
-    spread = Model(
-        model.states, model.actions, model.observations, model.T, model.O, model.R,
-        b0=np.random.default_rng(1).dirichlet(np.ones(model.num_states)),
-        discount=model.discount,
-    )  # fmt: skip
+    spread = _spread_start(random_momdp(3, 3, 2, seed=6))
     search = SARSOP(spread, momdp=momdp)
     assert isinstance(search.gamma, MomdpAlphaSet) is momdp and search.roots.size == 3
     weights = [spread.b0[search.split.x == x].sum() for x in range(3)]
@@ -188,6 +218,50 @@ def test_an_initial_belief_over_several_observed_values_gets_a_root_for_each(mom
     run = simulate(spread, policy, episodes=3000, seed=1)
     slack = run.ci95 + run.truncation
     assert policy.lower - slack <= run.mean <= policy.upper + slack
+
+
+def _spread_start(model: Model) -> Model:
+    return Model(
+        model.states, model.actions, model.observations, model.T, model.O, model.R,
+        b0=np.random.default_rng(1).dirichlet(np.ones(model.num_states)),
+        discount=model.discount,
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("momdp", [True, False])
+def test_trials_take_the_roots_in_turn(momdp: bool) -> None:
+    search = SARSOP(_spread_start(random_momdp(3, 3, 2, seed=6)), momdp=momdp)
+    roots = search.roots.tolist()
+    turns = [search.trial_root() for _ in range(2 * len(roots))]
+    assert sorted(turns[: len(roots)]) == sorted(roots)
+    assert turns[: len(roots)] == turns[len(roots) :]
+
+
+@pytest.mark.parametrize("momdp", [True, False])
+def test_the_root_backups_after_a_trial_skip_only_backups_that_change_nothing(momdp: bool) -> None:
+    model = _spread_start(random_momdp(3, 4, 2, seed=8, local=True))
+
+    def history(skip: bool) -> list[tuple[int, list[float]]]:
+        search, seen = SARSOP(model, momdp=momdp, seed=3), []
+        for _ in range(8):
+            search.trial()
+            for _ in range(3):  # the second and third rounds find roots with nothing new
+                if skip:
+                    search.back_up_other_roots()
+                else:  # every other root with a gap, unconditionally
+                    tree = search.tree
+                    for root in search.roots.tolist():
+                        gap = tree.upper.raw[root] > tree.lower.raw[root]
+                        if root != search._last_root and gap:
+                            search.backup_lower(root)
+                search.refresh_roots()
+                seen.append((len(search.gamma), search.tree.lower.raw[search.roots].tolist()))
+        return seen
+
+    skipping, always = history(True), history(False)
+    assert [count for count, _ in skipping] == [count for count, _ in always]
+    for (_, got), (_, want) in zip(skipping, always, strict=True):
+        assert got == pytest.approx(want, abs=1e-12)
 
 
 def test_the_set_is_flat_where_the_model_does_not_allow_a_split_or_is_small() -> None:
