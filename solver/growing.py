@@ -74,6 +74,21 @@ class GrowingArray:
         self._data[self._size : self._size + values.size] = values
         self._size += values.size
 
+    def cover(self, size: int, fill: float) -> None:
+        """Grow to at least ``size`` items, the added ones set to ``fill`` (per-node stores).
+
+        Examples
+        --------
+        >>> g = GrowingArray(np.float64, [1.0])
+        >>> g.cover(3, np.nan); g.cover(2, 0.0)
+        >>> g.view().tolist()
+        [1.0, nan, nan]
+        """
+        if size > self._size:
+            self._reserve(size)
+            self._data[self._size : size] = fill
+            self._size = size
+
     def view(self) -> np.ndarray:
         """The filled prefix (a view: valid until the next append)."""
         return self._data[: self._size]

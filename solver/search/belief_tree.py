@@ -96,8 +96,10 @@ class PackedSuccessors:
 #: Nodes expanded first are kept (the ones near the root, backed up by most trials). A hit
 #: saves little: rebuilding a TagAvoid node's children costs 43 us, unpacking them 21 us, of
 #: a backup's 500 us; the old dense cache of 200 MB made a third of TagAvoid's peak memory.
-#: 16 MB hold the first 5,000 nodes of TagAvoid, all 3,000 of the waiter's first 20 s.
-SUCCESSOR_CACHE_BYTES = 16 * 2**20
+#: 4 MB hold the first ~1,250 nodes of TagAvoid, the ones most trials go through: 1,500
+#: trials took 21.2-23.3 s with 4 MB and 23.6-23.7 s with 16 MB (48,405 backups either
+#: way), and the peak is 10 MB lower.
+SUCCESSOR_CACHE_BYTES = 4 * 2**20
 #: ... and the successors of the most recently used nodes are kept as they are, within this
 #: budget: a trial asks for a node's successors on its way down (:meth:`BeliefTree.child`)
 #: and again when it backs the node up, so on models whose nodes outgrow the packed cache

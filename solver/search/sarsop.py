@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from solver.growing import GrowingArray
 from solver.search.hsvi import HSVI, MAX_DEPTH
 
 
@@ -57,7 +58,11 @@ class ValueBins:
         self.sums = [np.zeros((n, n)) for n in self.SIZES]
         self.counts = [np.zeros((n, n), dtype=np.int64) for n in self.SIZES]
         self.errors = np.zeros(len(self.SIZES))
-        self._members: dict[int, tuple[list[tuple[int, int]], float]] = {}
+        # per node: its cell in each grid (i * n + j, -1 before its first update) and the
+        # lower bound it last added; arrays, not a dict of tuples (TagAvoid, 35,000 nodes
+        # after 60 s: 14 MB of Python objects -> 0.5 MB)
+        self._cell = [GrowingArray(np.int16) for _ in self.SIZES]
+        self._previous = GrowingArray(np.float64)
 
     def _cells(self, first_upper: float, entropy: float) -> list[tuple[int, int]]:
         u = min(max((first_upper - self.low) / self.span, 0.0), 1.0)
@@ -75,9 +80,19 @@ class ValueBins:
 
     def update(self, node: int, *, first_upper: float, entropy: float, lower: float) -> None:
         """Record the node's latest lower bound (its cells are fixed at the first call)."""
-        cells, previous = self._members.get(node, (None, None))
-        if cells is None:
-            cells = self._cells(first_upper, entropy)
+        for store in self._cell:
+            store.cover(node + 1, -1)
+        self._previous.cover(node + 1, np.nan)
+        member = self._cell[0].raw[node] >= 0
+        if member:
+            cells = [
+                divmod(int(c.raw[node]), n) for c, n in zip(self._cell, self.SIZES, strict=True)
+            ]
+            previous = float(self._previous.raw[node])
+        else:
+            cells, previous = self._cells(first_upper, entropy), None
+            for store, n, (i, j) in zip(self._cell, self.SIZES, cells, strict=True):
+                store.raw[node] = i * n + j
         for g, (i, j) in enumerate(cells):
             if self.counts[g][i, j]:
                 self.errors[g] += (self.sums[g][i, j] / self.counts[g][i, j] - lower) ** 2
@@ -86,7 +101,7 @@ class ValueBins:
                 self.sums[g][i, j] += lower
             else:
                 self.sums[g][i, j] += lower - previous
-        self._members[node] = (cells, lower)
+        self._previous.raw[node] = lower
 
 
 def entropy(vals: np.ndarray) -> float:
@@ -116,10 +131,14 @@ class SARSOP(HSVI):
         super().__init__(*args, **kwargs)
         low = self.gamma.lowest()
         self.bins = ValueBins((low, float(self.upper.corners.max())), np.log(self.sm.num_states))
-        self._first_upper: dict[int, float] = {}
+        self._first_upper = GrowingArray(np.float64)  # per node, NaN until first asked
 
     def _features(self, node: int, upper_guess: float) -> tuple[float, float]:
-        first = self._first_upper.setdefault(node, upper_guess)
+        store = self._first_upper
+        store.cover(node + 1, np.nan)
+        first = float(store.raw[node])
+        if first != first:  # NaN: the node's first upper bound is this one
+            first = store.raw[node] = upper_guess
         return first, entropy(self.tree.belief(node)[1])
 
     def _record_bins(self, node: int) -> None:
