@@ -120,6 +120,9 @@ KEY_DIGEST_BYTES = 16
 #: ~1M edges); the compiled upper backup takes actions and stamps of this type.
 EDGE_INDEX = np.int32
 
+#: Edges a pass over many nodes' edges takes at a time (:meth:`BeliefTree.edge_blocks`).
+BLOCK_EDGES = 1 << 17
+
 #: A child whose normalised belief is this close (max norm) to its parent's is the parent.
 SELF_LOOP_TOLERANCE = 1e-9
 
@@ -367,6 +370,29 @@ class BeliefTree:
         offsets = np.cumsum(counts) - counts
         owner = np.repeat(np.arange(nodes.size), counts)
         return np.arange(int(counts.sum())) - np.repeat(offsets - starts, counts), owner
+
+    def edge_blocks(self, nodes: np.ndarray) -> list[np.ndarray]:
+        """``nodes`` cut into consecutive blocks of about :data:`BLOCK_EDGES` edges each.
+
+        Passes over the edges of many nodes go block by block, so that their edge-length
+        temporaries stay small (the waiter: ~1M edges; 8 bytes each per array).
+
+        Examples
+        --------
+        >>> from solver.kernels.solver_model import SolverModel
+        >>> from compiler.ir.examples import tiger
+        >>> tree = BeliefTree(SolverModel(tiger()))
+        >>> root = tree.add_belief(*tree.model_beliefs_root())
+        >>> _ = tree.expand(root)
+        >>> [block.tolist() for block in tree.edge_blocks(np.array([root]))]
+        [[0]]
+        """
+        if nodes.size == 0:
+            return []
+        ends = np.cumsum(self.edge_count.raw[nodes])
+        cuts = np.searchsorted(ends, np.arange(BLOCK_EDGES, int(ends[-1]), BLOCK_EDGES), "right")
+        bounds = [0, *np.unique(cuts).tolist(), nodes.size]
+        return [nodes[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True) if b > a]
 
     def child(self, node: int, edge: int) -> int:
         """Node id of the child behind ``edge`` (global edge index), creating it if needed."""

@@ -643,8 +643,8 @@ class BoundSearch:
         tree.lower_stamp.raw[nodes] = 0
         tree.lower.raw[nodes] = -np.inf
         tree.best_alpha.raw[nodes] = -1
-        expanded = nodes[tree.edge_start.raw[nodes] >= 0]
-        tree.edge_lower.raw[tree.edge_table(expanded)[0]] = -np.inf
+        for block in tree.edge_blocks(nodes[tree.edge_start.raw[nodes] >= 0]):
+            tree.edge_lower.raw[tree.edge_table(block)[0]] = -np.inf
 
     def refresh_lower_many(self, nodes: np.ndarray) -> None:
         """:meth:`refresh_lower` of many nodes, as a few sparse-times-dense products."""
@@ -687,9 +687,10 @@ class BoundSearch:
         self._pruning_refreshes += live.size
         self.refresh_lower_many(live)
         keep = np.zeros(len(self.gamma), dtype=bool)
-        edges, _, valid = self.witness_edges(live[tree.edge_start.raw[live] >= 0])
-        current = valid & np.isfinite(tree.edge_lower.raw[edges])
-        keep[tree.edge_best.raw[edges][current]] = True
+        for block in tree.edge_blocks(live[tree.edge_start.raw[live] >= 0]):
+            edges, _, valid = self.witness_edges(block)
+            current = valid & np.isfinite(tree.edge_lower.raw[edges])
+            keep[tree.edge_best.raw[edges][current]] = True
         best = tree.best_alpha.raw[live]
         keep[best[best >= 0]] = True
         return self.gamma.keep(keep)

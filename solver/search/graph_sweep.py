@@ -68,32 +68,47 @@ def sweep_upper(
     if nodes.size == 0:
         return nodes
     num_actions = tree.sm.num_actions
-    edges, owner = tree.edge_table(nodes)
-    key = owner * num_actions + tree.edge_action.raw[edges]
-    probability = tree.edge_probability.view()[edges]
-    cached = tree.edge_upper.view()[edges]
-    child = tree.edge_child.view()[edges]
-    linked = np.flatnonzero(child >= 0)
-    linked_child = child[linked]
-    rewards = tree.rewards.view()[
-        tree.reward_start.view()[nodes][:, None] + np.arange(num_actions)
+    size = nodes.size * num_actions
+    # Only the edges to a node (``linked``) change during the sweep: the others add a constant
+    # per (node, action), gathered once, block by block. The waiter's ~1M edges lead to ~10k
+    # nodes, and the sweep's edge-length temporaries had made 40 MB of its peak.
+    fixed = np.zeros(size)
+    linked_edges, linked_key, linked_child = [], [], []
+    first = 0
+    for block in tree.edge_blocks(nodes):
+        edges, owner = tree.edge_table(block)
+        key = (owner + first) * num_actions + tree.edge_action.raw[edges]
+        first += block.size
+        child = tree.edge_child.raw[edges]
+        link = child >= 0
+        free = ~link
+        fixed += np.bincount(key[free], tree.edge_upper.raw[edges[free]], minlength=size)
+        linked_edges.append(edges[link])
+        linked_key.append(key[link])
+        linked_child.append(child[link])
+    edges = np.concatenate(linked_edges)
+    key = np.concatenate(linked_key)
+    child = np.concatenate(linked_child)
+    probability = tree.edge_probability.raw[edges]
+    cached = tree.edge_upper.raw[edges]
+    rewards = tree.rewards.raw[
+        tree.reward_start.raw[nodes][:, None] + np.arange(num_actions)
     ].ravel()
+    constant = rewards + discount * fixed
 
     bounds = tree.upper.view().copy()  # every node, so that children outside ``nodes`` count
     start = bounds[nodes].copy()
-    edge_bound = cached.copy()
     for _ in range(max_sweeps):
-        edge_bound[linked] = np.minimum(cached[linked], probability[linked] * bounds[linked_child])
-        q = rewards + discount * np.bincount(key, edge_bound, minlength=rewards.size)
-        q = q.reshape(nodes.size, num_actions)
-        new = np.minimum(q.max(axis=1), bounds[nodes])
+        edge_bound = np.minimum(cached, probability * bounds[child])
+        q = constant + discount * np.bincount(key, edge_bound, minlength=size)
+        new = np.minimum(q.reshape(nodes.size, num_actions).max(axis=1), bounds[nodes])
         change = float((bounds[nodes] - new).max())
         bounds[nodes] = new
         if change <= tolerance:
             break
-    edge_bound[linked] = np.minimum(cached[linked], probability[linked] * bounds[linked_child])
-    tree.edge_upper.view()[edges] = edge_bound
-    q = rewards + discount * np.bincount(key, edge_bound, minlength=rewards.size)
-    tree.upper_action.view()[nodes] = q.reshape(nodes.size, num_actions).argmax(axis=1)
-    tree.upper.view()[nodes] = bounds[nodes]
+    edge_bound = np.minimum(cached, probability * bounds[child])
+    tree.edge_upper.raw[edges] = edge_bound
+    q = constant + discount * np.bincount(key, edge_bound, minlength=size)
+    tree.upper_action.raw[nodes] = q.reshape(nodes.size, num_actions).argmax(axis=1)
+    tree.upper.raw[nodes] = bounds[nodes]
     return nodes[bounds[nodes] < start - IMPROVEMENT]

@@ -219,9 +219,12 @@ class SARSOP(HSVI):
             frontier = frontier[
                 (tree.edge_start.raw[frontier] >= 0) & (tree.visits.raw[frontier] > 0)
             ]
-            edges, _, valid = self.witness_edges(frontier)
-            children = tree.edge_child.raw[edges][valid]
-            children = np.unique(children[children >= 0])
+            found = []
+            for block in tree.edge_blocks(frontier):
+                edges, _, valid = self.witness_edges(block)
+                children = tree.edge_child.raw[edges][valid]
+                found.append(children[children >= 0])
+            children = np.unique(np.concatenate(found)) if found else frontier[:0]
             frontier = children[~seen[children]]
             seen[frontier] = True
         return np.flatnonzero(seen & (tree.visits.view() > 0))
