@@ -5,6 +5,10 @@
 x(s) / b_i(s)``. Every term is homogeneous in ``x``, so the bound of an *unnormalised* child
 column ``P(o) tau`` is ``P(o) U(tau)``: backups never divide.
 
+A pair's belief is a range ``begin:end`` of two entry arrays: the bound's own, or, in the
+search, the belief tree's (``beliefs=``), as every pair there is a node's belief: the pairs
+then hold no copy of them (TagAvoid after 60 s: 17.8 MB of pair beliefs).
+
 Pairs get monotonically increasing ids and each query scans only the pairs added since its
 caller's last scan (a cache the C++ keeps for alpha vectors but not for pairs): every stored
 pair is a valid bound forever, so cached minima stay sound and only shrink. Pruning removes
@@ -45,16 +49,30 @@ class SawtoothBound:
     compiled : bool
         Prune superfluous pairs with the numba kernel of :mod:`solver.kernels.sawtooth`
         (:meth:`superfluous`); without it only superseded pairs are dropped.
+    beliefs : (GrowingArray, GrowingArray), optional
+        The states and probabilities (int64, float64) that hold the beliefs of the pairs,
+        owned by someone else (the belief tree), who only ever appends to them: :meth:`add`
+        then takes the pair's range in them (``at``) instead of copying the belief.
     """
 
-    def __init__(self, corners: np.ndarray, planes: np.ndarray | None, *, compiled: bool = True):
+    def __init__(
+        self,
+        corners: np.ndarray,
+        planes: np.ndarray | None,
+        *,
+        compiled: bool = True,
+        beliefs: tuple[GrowingArray, GrowingArray] | None = None,
+    ):
         self.corners = np.asarray(corners, dtype=np.float64)
         self.planes_t = None if planes is None else np.ascontiguousarray(planes.T)
         self.position_scratch = np.full(self.corners.size, -1, dtype=np.int64)
         self.compiled = compiled
-        self.ptr = GrowingArray(np.int64, [0])
-        self.indices = GrowingArray(np.int64)
-        self.data = GrowingArray(np.float64)
+        self.shared = beliefs is not None
+        if beliefs is None:
+            beliefs = (GrowingArray(np.int64), GrowingArray(np.float64))
+        self.indices, self.data = beliefs
+        self.begin = GrowingArray(np.int64)  # the pair's belief: indices[begin:end]
+        self.end = GrowingArray(np.int64)
         self.gain = GrowingArray(np.float64)  # v_i - c.b_i (<= 0 for useful pairs)
         self.ids = GrowingArray(np.int64)
         self.owner = GrowingArray(np.int64)  # belief-tree node of the pair, or -1
@@ -70,11 +88,30 @@ class SawtoothBound:
         return len(self.ids)
 
     # -- building -------------------------------------------------------------------
-    def add(self, idx: np.ndarray, vals: np.ndarray, value: float, owner: int = -1) -> int:
-        """Store the pair ``(b, value)`` for the sparse belief ``(idx, vals)``; returns its id."""
-        self.indices.extend(idx)
-        self.data.extend(vals)
-        self.ptr.append(len(self.indices))
+    def add(
+        self,
+        idx: np.ndarray,
+        vals: np.ndarray,
+        value: float,
+        owner: int = -1,
+        at: tuple[int, int] | None = None,
+    ) -> int:
+        """Store the pair ``(b, value)`` for the sparse belief ``(idx, vals)``; returns its id.
+
+        With shared ``beliefs``, ``at`` is the range ``(begin, end)`` of ``(idx, vals)`` in
+        them, and nothing is copied.
+        """
+        if self.shared:
+            if at is None:
+                raise ValueError("a bound over shared beliefs needs the pair's range (at=)")
+            begin, end = at
+        else:
+            begin = len(self.indices)
+            self.indices.extend(idx)
+            self.data.extend(vals)
+            end = len(self.indices)
+        self.begin.append(begin)
+        self.end.append(end)
         self.gain.append(value - float(self.corners[idx] @ vals))
         self.ids.append(self.next_id)
         self.owner.append(owner)
@@ -127,23 +164,39 @@ class SawtoothBound:
         self._scan(support, columns, first, count, values)
         return values, self.next_id
 
+    def entries(self, first: int = 0, count: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Positions in ``indices``/``data`` of pairs ``first:count``'s entries, and lengths.
+
+        Examples
+        --------
+        >>> ub = SawtoothBound(corners=np.array([10.0, 10.0]), planes=None)
+        >>> ub.add(np.array([1]), np.array([1.0]), 4.0)
+        0
+        >>> ub.add(np.array([0, 1]), np.ones(2) / 2, 6.0)
+        1
+        >>> [a.tolist() for a in ub.entries()]
+        [[0, 1, 2], [1, 2]]
+        """
+        begin = self.begin.view()[first:count]
+        lengths = self.end.view()[first:count] - begin
+        offsets = np.cumsum(lengths) - lengths
+        return np.arange(int(lengths.sum())) - np.repeat(offsets - begin, lengths), lengths
+
     def _scan(self, support, columns, first, count, values) -> None:  # noqa: ANN001
-        ptr = self.ptr.view()
-        lo, hi = int(ptr[first]), int(ptr[count])
+        entries, lengths = self.entries(first, count)
         position = self.position_scratch
         position[support] = np.arange(support.size)
         try:
-            local = position[self.indices.view()[lo:hi]]
+            local = position[self.indices.raw[entries]]
         finally:
             position[support] = -1
-        starts = ptr[first:count] - lo
+        starts = np.cumsum(lengths) - lengths
         inside = np.minimum.reduceat(local, starts) >= 0
-        self.entries_scanned += hi - lo
+        self.entries_scanned += entries.size
         if inside.any():
-            lengths = np.diff(ptr[first : count + 1])
             entry_mask = np.repeat(inside, lengths)
             fitted_lengths = lengths[inside]
-            ratios = columns[local[entry_mask]] / self.data.view()[lo:hi][entry_mask][:, None]
+            ratios = columns[local[entry_mask]] / self.data.raw[entries[entry_mask]][:, None]
             fitted_starts = np.cumsum(fitted_lengths) - fitted_lengths
             phi = np.minimum.reduceat(ratios, fitted_starts, axis=0)
             correction = (phi * self.gain.view()[first:count][inside][:, None]).min(axis=0)
@@ -179,7 +232,8 @@ class SawtoothBound:
             return keep
         planes_t = self.planes_t if self.planes_t is not None else np.zeros((self.corners.size, 0))
         kernel(
-            self.ptr.view(),
+            self.begin.view(),
+            self.end.view(),
             self.indices.view(),
             self.data.view(),
             self.gain.view(),
@@ -199,12 +253,17 @@ class SawtoothBound:
         mask = np.asarray(mask, dtype=bool)
         if mask.all():
             return 0
-        ptr = self.ptr.view()
-        lengths = np.diff(ptr)
-        entry_mask = np.repeat(mask, lengths)
-        self.indices.replace(self.indices.view()[entry_mask])
-        self.data.replace(self.data.view()[entry_mask])
-        self.ptr.replace(np.concatenate([[0], np.cumsum(lengths[mask])]))
+        if self.shared:  # the beliefs are not ours: only the ranges go
+            for column in (self.begin, self.end):
+                column.replace(column.view()[mask])
+        else:
+            entries, lengths = self.entries()
+            kept = entries[np.repeat(mask, lengths)]
+            self.indices.replace(self.indices.view()[kept])
+            self.data.replace(self.data.view()[kept])
+            ends = np.cumsum(lengths[mask])
+            self.begin.replace(ends - lengths[mask])
+            self.end.replace(ends)
         for column in (self.gain, self.ids, self.owner):
             column.replace(column.view()[mask])
         self._rebuild_buckets()
@@ -212,9 +271,8 @@ class SawtoothBound:
 
     def _rebuild_buckets(self) -> None:
         """Relink every pair into the list of its first state (after pruning moved them)."""
-        ptr = self.ptr.view()
-        count = ptr.size - 1
-        first = self.indices.view()[ptr[:-1]] if count else np.zeros(0, dtype=np.int64)
+        count = len(self.begin)
+        first = self.indices.raw[self.begin.view()] if count else np.zeros(0, dtype=np.int64)
         order = np.lexsort((np.arange(count), first))  # by state, then position
         same = np.zeros(count, dtype=bool)
         same[1:] = first[order][1:] == first[order][:-1]

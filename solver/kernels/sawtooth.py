@@ -24,7 +24,8 @@ from solver.kernels.jit import compile_kernel
 
 
 def _superfluous(
-    ptr: np.ndarray,
+    begin: np.ndarray,
+    end: np.ndarray,
     indices: np.ndarray,
     data: np.ndarray,
     gain: np.ndarray,
@@ -43,12 +44,12 @@ def _superfluous(
     ``prunePoints``): a pair stays only if its value is at least ``tolerance`` below the
     bound the others give at its own belief. Returns how many were dropped.
     """
-    count = ptr.size - 1
+    count = begin.size
     dropped = 0
     for p in range(first, count):
         if not keep[p]:
             continue
-        lo, hi = ptr[p], ptr[p + 1]
+        lo, hi = begin[p], end[p]
         corner_value = 0.0
         for j in range(lo, hi):
             position[indices[j]] = j - lo
@@ -67,7 +68,7 @@ def _superfluous(
             while q >= 0:
                 if q != p and keep[q] and gain[q] < 0.0:
                     phi = np.inf
-                    for i in range(ptr[q], ptr[q + 1]):
+                    for i in range(begin[q], end[q]):
                         row = position[indices[i]]
                         if row < 0:
                             phi = 0.0
@@ -87,10 +88,11 @@ def _superfluous(
 @cache
 def compiled_superfluous() -> Callable[..., Any] | None:
     """The numba-compiled pair pruning, or None when numba is not installed."""
-    ptr, one_i, one_f = np.array([0, 1], dtype=np.int64), np.zeros(1, dtype=np.int64), np.ones(1)
+    one_i, one_f = np.zeros(1, dtype=np.int64), np.ones(1)
     minus = np.full(1, -1, dtype=np.int64)
     return compile_kernel(
         _superfluous,
-        *(ptr, one_i, one_f, -one_f, one_f, np.zeros((1, 0)), one_i, minus, minus.copy()),
+        *(one_i.copy(), np.ones(1, dtype=np.int64), one_i, one_f, -one_f, one_f),
+        *(np.zeros((1, 0)), one_i, minus, minus.copy()),
         *(np.ones(1, dtype=np.bool_), 1e-10, 0),
     )

@@ -43,7 +43,8 @@ def _upper_backup(
     support: np.ndarray,
     corners: np.ndarray,
     position: np.ndarray,
-    ptr: np.ndarray,
+    begin: np.ndarray,
+    end: np.ndarray,
     indices: np.ndarray,
     data: np.ndarray,
     gain: np.ndarray,
@@ -116,8 +117,8 @@ def _upper_backup(
                 while p >= 0 and ids[p] >= since:
                     g = gain[p]
                     if g < 0.0:
-                        lo = ptr[p]
-                        hi = ptr[p + 1]
+                        lo = begin[p]
+                        hi = end[p]
                         examined += hi - lo
                         phi = np.inf
                         for j in range(lo, hi):
@@ -151,6 +152,7 @@ def compiled_upper_backup() -> Callable[..., Any] | None:
     return compile_kernel(
         _upper_backup,
         *(edge_i, one_f.copy(), edge_i.copy(), np.zeros(1, dtype=np.bool_), one_f, one_f, 1.0, 0.5),
-        *(np.ones((1, 1)), one_i, one_f, minus, np.array([0, 1], dtype=np.int64), one_i, one_f),
+        *(np.ones((1, 1)), one_i, one_f, minus, one_i.copy(), np.ones(1, dtype=np.int64)),
+        *(one_i, one_f),
         *(-one_f, one_i, one_i, minus.copy(), 1, np.zeros(1)),
     )

@@ -219,6 +219,14 @@ class BeliefTree:
         text = idx.tobytes() + np.round(vals, 9).tobytes()
         return hashlib.blake2b(text, digest_size=KEY_DIGEST_BYTES).digest()
 
+    def span(self, node: int) -> tuple[int, int]:
+        """``(begin, end)``: the node's belief is ``indices[begin:end]``, ``values[begin:end]``.
+
+        Entries are only ever appended, so a span stays valid (the pairs of the upper bound
+        keep spans instead of copies).
+        """
+        return int(self.ptr.raw[node]), int(self.ptr.raw[node + 1])
+
     def find(self, idx: np.ndarray, vals: np.ndarray) -> int:
         """Node id of the belief, or -1."""
         return self._keys.get(self._key(idx, vals), -1)

@@ -191,7 +191,14 @@ class BoundSearch:
         self.fib = fast_informed_bound(self.sm)
         # what the negligible transitions left out of the predictions may be worth at most
         self.sm.lost_value_cap = min(self.sm.lost_value_cap, float(self.fib.max()))
-        self.upper = SawtoothBound(corners=self.fib.max(axis=0), planes=self.fib, compiled=False)
+        self.tree = BeliefTree(self.sm)
+        # every pair is a node's belief: the pairs keep ranges of the tree's belief entries
+        self.upper = SawtoothBound(
+            corners=self.fib.max(axis=0),
+            planes=self.fib,
+            compiled=False,
+            beliefs=(self.tree.indices, self.tree.values),
+        )
         self._upper_kernel = None
         # the kernels are worth loading at all only on models of COMPILED_FROM states and more
         self._kernels_pending = kernels != "numpy" and self.sm.num_states >= COMPILED_FROM
@@ -201,7 +208,6 @@ class BoundSearch:
         self._grid_pending = face_grid
         if face_grid and self.sm.num_states <= EAGER_GRID_STATES:
             self.build_grid()
-        self.tree = BeliefTree(self.sm)
         # the MOMDP set has tested the split already (unrevealed_observed: 0.1 s on 250k states)
         if isinstance(self.gamma, MomdpAlphaSet):
             self.split = self.gamma.layout
@@ -315,7 +321,7 @@ class BoundSearch:
         """
         self._grid_pending = False
         self.grid = FaceGrid.build(self.sm, self.fib)
-        if self.grid is None or not hasattr(self, "tree"):
+        if self.grid is None or len(self.tree) == 0:
             return self.grid is not None
         tree = self.tree
         for node in np.flatnonzero(tree.edge_start.view() >= 0).tolist():
@@ -439,7 +445,9 @@ class BoundSearch:
         if q_upper[action] < tree.upper.raw[node] - IMPROVEMENT:
             tree.upper.raw[node] = q_upper[action]
             idx, vals = tree.belief(node)
-            tree.pair.raw[node] = self.upper.add(idx, vals, float(q_upper[action]), owner=node)
+            tree.pair.raw[node] = self.upper.add(
+                idx, vals, float(q_upper[action]), owner=node, at=tree.span(node)
+            )
         self.timer.add("upper backup", time.perf_counter() - started)
 
     def _refresh_python(self, node: int, succ: Successors) -> tuple[int, np.ndarray]:
@@ -502,7 +510,8 @@ class BoundSearch:
             succ.support,
             upper.corners,
             upper.position_scratch,
-            upper.ptr.view(),
+            upper.begin.view(),
+            upper.end.view(),
             upper.indices.view(),
             upper.data.view(),
             upper.gain.view(),
@@ -615,7 +624,7 @@ class BoundSearch:
         for node in improved.tolist():
             idx, vals = tree.belief(node)
             value = float(tree.upper.raw[node])
-            tree.pair.raw[node] = self.upper.add(idx, vals, value, owner=node)
+            tree.pair.raw[node] = self.upper.add(idx, vals, value, owner=node, at=tree.span(node))
         self._backups_at_sweep = self.backups
         return improved.size
 

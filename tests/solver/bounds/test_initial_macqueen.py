@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 import scipy.sparse as sp
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from compiler.ir.examples import random_model
@@ -131,12 +131,19 @@ def test_chains_that_reach_an_absorbing_state_need_only_their_length_in_sweeps()
 
 
 def _plain_fib(sm: SolverModel, sweeps: int) -> np.ndarray:
-    """The fast-informed iteration from the exact MDP Q-values, without shifts."""
+    """The fast-informed iteration from the exact MDP Q-values, without shifts.
+
+    As the other references, it bounds the negligible transitions left out of ``T_kept``
+    by their mass times the largest value (a random model with one of 5e-7 lay 2e-5 above
+    the reference that left them out).
+    """
     operator, row_action, row_state = _informed_operator(sm)
     flat = row_action * sm.num_states + row_state
+    lost = np.zeros(flat.max() + 1) if sm.lost is None else sm.lost.T.ravel()
     q = _plain_mdp(sm, 3000)
     for _ in range(sweeps):
         future = np.bincount(flat, (operator @ q).max(axis=1), minlength=flat.max() + 1)
+        future += lost * q.max()
         new = (sm.R.T.reshape(-1) + sm.discount * future).reshape(sm.num_actions, -1).T
         q = np.minimum(new, q)
     return q.T
@@ -144,6 +151,7 @@ def _plain_fib(sm: SolverModel, sweeps: int) -> np.ndarray:
 
 @settings(max_examples=12, deadline=None)
 @given(seed=st.integers(0, 10_000), states=st.integers(2, 5), sweeps=st.integers(1, 40))
+@example(seed=1741, states=2, sweeps=1)  # a transition of 5e-7, left out of T_kept
 def test_the_fast_informed_bound_stays_above_its_fixed_point(
     seed: int, states: int, sweeps: int
 ) -> None:
