@@ -368,13 +368,14 @@ class MomdpAlphaSet:
 
 #: With ``momdp=None`` the vectors are split per observed value only on models of at least
 #: this many states. A flat vector built on one slice is the value of its plan on every
-#: other slice too, and the search uses those values; a split vector drops them. Where
-#: vectors are small that knowledge is worth more than the split's savings: TagAvoid.pomdpx
-#: (870 states, 29 robot cells) after 8 s from one robot cell reached a lower bound of
-#: -11.49 split against -5.73 flat. Where they are large the savings win: RockSample_7_8.pomdpx
-#: (12,800 states) after 20 s 21.40 split against 21.24 flat, its alpha set 19 MB against
-#: 328 MB; RockSample_11_11.pomdpx (249,856 states, 2 MB per flat vector) needs the split.
-MOMDP_FROM_STATES = 4096
+#: other slice too, and the search uses those values; a split vector drops them, but costs
+#: ``|X|`` times less to back up and score. Measured (s to 1% of SARSOP's 60 s bound, root
+#: backups after each trial): the waiter with its navigation observed (200 states, 8 values)
+#: 1.15-1.20 flat, 1.69-2.02 split; TagAvoid.pomdpx (870 states, 29 robot cells) 9.5 s flat,
+#: 7.6 s split; RockSample_7_8.pomdpx (12,800 states) after 20 s 21.40 split against 21.24
+#: flat, its alpha set 19 MB against 328 MB; RockSample_11_11.pomdpx (249,856 states, 2 MB
+#: per flat vector) needs the split.
+MOMDP_FROM_STATES = 512
 
 
 def observed_split(model: Model) -> MomdpLayout | None:
