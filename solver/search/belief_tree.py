@@ -390,9 +390,9 @@ class BeliefTree:
         >>> from solver.kernels.solver_model import SolverModel
         >>> from compiler.ir.examples import tiger
         >>> tree = BeliefTree(SolverModel(tiger()))
-        >>> root = tree.add_belief(*tree.model_beliefs_root())
-        >>> _ = tree.expand(root)
-        >>> [block.tolist() for block in tree.edge_blocks(np.array([root]))]
+        >>> tree.expand(tree.add_belief(*tree.model_beliefs_root())).rewards.size
+        3
+        >>> [block.tolist() for block in tree.edge_blocks(np.array([0]))]
         [[0]]
         """
         if nodes.size == 0:
