@@ -121,7 +121,7 @@ KEY_DIGEST_BYTES = 16
 EDGE_INDEX = np.int32
 
 #: Edges a pass over many nodes' edges takes at a time (:meth:`BeliefTree.edge_blocks`).
-BLOCK_EDGES = 1 << 17
+BLOCK_EDGES = 1 << 15
 
 #: A child whose normalised belief is this close (max norm) to its parent's is the parent.
 SELF_LOOP_TOLERANCE = 1e-9

@@ -59,10 +59,11 @@ SWEEP_EVERY_PER_NODE = 0.1
 SWEEP_EVERY_MIN = 50
 #: Nodes whose lower bounds are refreshed together while pruning (bounds the dense block).
 REFRESH_CHUNK = 512
-#: ... and at most about this many floats in the block of vectors one chunk gathers (32 MB):
+#: ... and at most about this many floats in the block of vectors one chunk gathers (8 MB):
 #: 512 nodes of RockSample_7_8 over a few thousand states with 3,000 vectors made a
-#: 100-300 MB temporary at each alpha prune.
-REFRESH_BLOCK_FLOATS = 4_000_000
+#: 100-300 MB temporary at each alpha prune, and 32 MB blocks were still a part of TagAvoid's
+#: peak (the products are as vectorised in smaller chunks).
+REFRESH_BLOCK_FLOATS = 1_000_000
 #: With ``kernels="auto"``, the compiled kernels are loaded once the search has used this many
 #: CPU seconds without meeting its target: loading numba and the cached kernels costs 0.75 s
 #: of CPU (0.8-2.6 s of wall clock on 2 busy cores) and 110 MB, more than RockSample_4_4's
