@@ -217,6 +217,7 @@ class BoundSearch:
         self.roots, self.root_weights = self._roots(*self.tree.model_beliefs_root())
         self.root = int(self.roots[0])
         self._roots_seen = np.zeros(self.roots.size, dtype=np.int64)
+        self._root_first_states = self.tree.indices.raw[self.tree.ptr.raw[self.roots]].copy()
         self._roots_epoch = self.gamma.epoch
         self._last_root = self.root
         self._root_children: list[np.ndarray] | None = None
@@ -358,7 +359,7 @@ class BoundSearch:
             self._roots_epoch = gamma.epoch
         current = tree.lower_epoch.raw[roots] == gamma.epoch
         seen = np.where(current, np.maximum(self._roots_seen, tree.lower_stamp.raw[roots]), -1)
-        stale = seen <= gamma.newest(tree.indices.raw[tree.ptr.raw[roots]])
+        stale = seen <= gamma.newest(self._root_first_states)
         if stale.any():
             self.refresh_lower_many(roots[stale])
         self._roots_seen[:] = len(gamma)
@@ -373,8 +374,10 @@ class BoundSearch:
         if tree.lower_epoch.raw[node] != gamma.epoch:
             self._restart_lower(np.array([node]))
         start = int(tree.lower_stamp.raw[node])
+        if start >= len(gamma):  # no vector at all since (the cheap test, every backup)
+            return
         idx, vals = tree.belief(node)
-        if start > gamma.newest(idx[:1])[0]:
+        if start > gamma.newest(idx[:1])[0]:  # none on the node's slice
             return
         value, best = gamma.best(idx, vals[:, None], start)
         if value[0] > tree.lower.raw[node]:
