@@ -80,7 +80,7 @@ class AlphaSet:
         child_best: np.ndarray,
         fallback: int,
         support: np.ndarray,
-        vals: np.ndarray | None = None,
+        vals: np.ndarray,
     ) -> np.ndarray:
         """The backed-up vector of ``action`` at a belief on ``support``, in this set's form.
 

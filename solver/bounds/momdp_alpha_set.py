@@ -274,7 +274,7 @@ class MomdpAlphaSet:
         child_best: np.ndarray,
         fallback: int,
         support: np.ndarray,
-        vals: np.ndarray | None = None,
+        vals: np.ndarray,
     ) -> np.ndarray:
         """The backed-up vector of ``action`` on the slice of ``support`` (shape ``(|Y|,)``).
 
@@ -285,8 +285,8 @@ class MomdpAlphaSet:
         ``BackupAlphaPlaneMOMDP`` does, the vector of the successor's slice best at the
         belief's own hidden part: a plan that is good around the belief, where the slice's
         oldest (blind) vector would make the new vector useless away from its support.
-        Without ``vals``: ``fallback`` (the parent's best vector) when that lies on the
-        successor's slice, else the slice's oldest vector.
+        ``fallback`` is the flat set's rule (:class:`~solver.bounds.alpha_set.AlphaSet`) and
+        not used here.
         """
         x = self.slice_of(support)
         step = self._step(sm, x, action)
@@ -297,16 +297,10 @@ class MomdpAlphaSet:
         missing = np.flatnonzero(vector < 0)
         if missing.size:
             target = self.state_x[step.successors[step.obs_rows[missing]]]
-            if vals is None:
-                vector[missing] = np.where(
-                    target == self.vector_x.raw[fallback], fallback, self._oldest[target]
-                )
-            else:
-                hidden = self.state_y[support][:, None]
-                for t in np.unique(target).tolist():
-                    found = self._scores(t, hidden[:, 0], vals[:, None], 0)
-                    best = self._oldest[t] if found is None else found[1][0]
-                    vector[missing[target == t]] = best
+            hidden = self.state_y[support]
+            for t in np.unique(target).tolist():
+                found = self._scores(t, hidden, vals[:, None], 0)
+                vector[missing[target == t]] = self._oldest[t] if found is None else found[1][0]
         values = np.empty(vector.size)
         hidden = self.state_y[step.successors[step.obs_rows]]
         for k in np.unique(vector):

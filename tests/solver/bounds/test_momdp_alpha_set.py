@@ -97,8 +97,10 @@ def test_a_slice_backup_is_the_flat_backup_on_the_slice(hidden_first: bool) -> N
         obs = np.arange(model.num_observations)
         successor_x = obs // 2
         chosen = np.array([split._ids[int(t)].view()[0] for t in successor_x])
-        got = split.backup(sm, 1, np.full(obs.size, 1), obs, chosen, split_zero, states)
-        want = flat.backup(sm, 1, np.full(obs.size, 1), obs, np.zeros(obs.size, int), 0, states)
+        uniform = np.full(states.size, 1.0 / states.size)
+        got = split.backup(sm, 1, np.full(obs.size, 1), obs, chosen, split_zero, states, uniform)
+        zeros = np.zeros(obs.size, int)
+        want = flat.backup(sm, 1, np.full(obs.size, 1), obs, zeros, 0, states, uniform)
         assert got == pytest.approx(want[states], abs=1e-12)
 
 
@@ -113,8 +115,11 @@ def test_an_unseen_observation_takes_the_successor_slice_vector_best_at_the_beli
     states = split.states_of[0]
     support, vals = states[:2], np.array([0.25, 0.75])  # a belief on two of slice 0's states
     no_children = np.array([], dtype=np.int64)
-    oldest = split.backup(sm, 1, no_children, no_children, no_children, 0, support)
     best = split.backup(sm, 1, no_children, no_children, no_children, 0, support, vals)
+    # every observation (x z, z in 0..1) on its slice's blind vector, for comparison
+    obs = np.arange(model.num_observations)
+    blind_children = split._oldest[obs // 2]
+    oldest = split.backup(sm, 1, np.full(obs.size, 1), obs, blind_children, 0, support, vals)
     # by hand: every successor s' is worth the vector of its slice best at the belief's
     # own hidden part, alpha_{x(s')}(y(s')); the observations of s' sum to one
     onward = np.empty(model.num_states)
