@@ -32,14 +32,24 @@ class Terminated(BaseException):
     """The process received SIGTERM (a ``BaseException``, as ``KeyboardInterrupt`` is)."""
 
 
+#: The interrupt the handlers raised since :func:`install`: an extension module may turn it
+#: into an error of its own (numpy's C import, interrupted, raises ``ImportError:
+#: PyCapsule_Import could not import module "datetime"`` with no trace of it).
+_received: BaseException | None = None
+
+
 def _on_interrupt(signum: int, frame: FrameType | None) -> None:
+    global _received
     remove_temporaries()
-    raise KeyboardInterrupt
+    _received = KeyboardInterrupt()
+    raise _received
 
 
 def _on_terminate(signum: int, frame: FrameType | None) -> None:
+    global _received
     remove_temporaries()
-    raise Terminated(signum)
+    _received = Terminated(signum)
+    raise _received
 
 
 def interruption(error: BaseException) -> BaseException | None:
@@ -57,7 +67,8 @@ def interruption(error: BaseException) -> BaseException | None:
     Returns
     -------
     BaseException or None
-        The interrupt in ``error``'s chain of contexts, or None.
+        The interrupt in ``error``'s chain of contexts; else the one the handlers raised
+        since :func:`install`, which code in between replaced by its own error; else None.
 
     Examples
     --------
@@ -77,7 +88,7 @@ def interruption(error: BaseException) -> BaseException | None:
             return current
         seen.add(id(current))
         current = current.__context__
-    return None
+    return _received
 
 
 def install() -> dict[int, object]:
@@ -88,8 +99,10 @@ def install() -> dict[int, object]:
     dict
         Signal number -> the handler it replaced, for :func:`restore`.
     """
+    global _received
     if threading.current_thread() is not threading.main_thread():
         return {}  # only the main thread may set handlers (and only it receives signals)
+    _received = None
     previous = {signum: signal.getsignal(signum) for signum in HANDLED}
     signal.signal(signal.SIGINT, _on_interrupt)
     signal.signal(signal.SIGTERM, _on_terminate)

@@ -130,3 +130,21 @@ def test_main_in_process_restores_the_handlers(capsys):
     before = signal.getsignal(signal.SIGINT)
     assert main(["info", "no/such/model.pomdp"]) == 2
     assert signal.getsignal(signal.SIGINT) is before
+
+
+def test_an_interrupt_an_extension_turned_into_its_own_error_is_still_the_interrupt():
+    # numpy's C import, interrupted by Ctrl-C, raises an ImportError with no trace of the
+    # KeyboardInterrupt: the CLI must still say "interrupted", not print the ImportError
+    previous = interrupts.install()
+    try:
+        assert interrupts.interruption(ImportError("unrelated")) is None
+        with pytest.raises(KeyboardInterrupt):
+            signal.getsignal(signal.SIGINT)(signal.SIGINT, None)
+        replaced = ImportError('PyCapsule_Import could not import module "datetime"')
+        assert isinstance(interrupts.interruption(replaced), KeyboardInterrupt)
+    finally:
+        interrupts.restore(previous)
+    # a new command starts with no interrupt received
+    previous = interrupts.install()
+    interrupts.restore(previous)
+    assert interrupts.interruption(ImportError("unrelated")) is None
