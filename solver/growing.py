@@ -39,6 +39,20 @@ def grown_capacity(size: int, capacity: int) -> int:
     return max(size, int(GROWTH * capacity), capacity + MIN_GROWTH)
 
 
+def ranges(starts: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The positions ``starts[i] : starts[i] + lengths[i]`` of every range, end to end.
+
+    How the stores' rows (beliefs, a node's edges, a pair's entries) are gathered at once.
+
+    Examples
+    --------
+    >>> ranges(np.array([5, 0]), np.array([2, 3])).tolist()
+    [5, 6, 0, 1, 2]
+    """
+    offsets = np.cumsum(lengths) - lengths
+    return np.arange(int(lengths.sum())) - np.repeat(offsets - starts, lengths)
+
+
 class GrowingArray:
     """A 1-d array with capacity doubling; :meth:`view` is the filled prefix (no copy)."""
 

@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from solver.growing import GrowingArray
+from solver.growing import GrowingArray, ranges
 from solver.kernels.sawtooth import compiled_superfluous
 
 #: A pair is kept only if it is at least this much below what the other pairs give.
@@ -179,8 +179,7 @@ class SawtoothBound:
         """
         begin = self.begin.view()[first:count]
         lengths = self.end.view()[first:count] - begin
-        offsets = np.cumsum(lengths) - lengths
-        return np.arange(int(lengths.sum())) - np.repeat(offsets - begin, lengths), lengths
+        return ranges(begin, lengths), lengths
 
     def _scan(self, support, columns, first, count, values) -> None:  # noqa: ANN001
         entries, lengths = self.entries(first, count)

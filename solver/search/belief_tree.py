@@ -25,7 +25,7 @@ from collections import OrderedDict
 
 import numpy as np
 
-from solver.growing import GrowingArray
+from solver.growing import GrowingArray, ranges
 from solver.kernels.solver_model import SolverModel, Successors, sparse_belief
 
 #: Python's own bytes per cached node (the tuple and four array headers), for the budget.
@@ -373,11 +373,9 @@ class BeliefTree:
         >>> edges.tolist(), owner.tolist()
         ([0, 1, 2, 3, 4, 5], [0, 0, 0, 0, 0, 0])
         """
-        starts = self.edge_start.raw[nodes]
         counts = self.edge_count.raw[nodes]
-        offsets = np.cumsum(counts) - counts
         owner = np.repeat(np.arange(nodes.size), counts)
-        return np.arange(int(counts.sum())) - np.repeat(offsets - starts, counts), owner
+        return ranges(self.edge_start.raw[nodes], counts), owner
 
     def edge_blocks(self, nodes: np.ndarray) -> list[np.ndarray]:
         """``nodes`` cut into consecutive blocks of about :data:`BLOCK_EDGES` edges each.

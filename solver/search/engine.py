@@ -36,6 +36,7 @@ from solver.bounds.face_grid import FaceGrid
 from solver.bounds.initial import blind_lower_bound, fast_informed_bound
 from solver.bounds.momdp_alpha_set import MomdpAlphaSet, alpha_set_for, observed_split
 from solver.bounds.sawtooth import SawtoothBound
+from solver.growing import ranges
 from solver.kernels.jit import COMPILED_FROM
 from solver.kernels.sawtooth import compiled_superfluous
 from solver.kernels.solver_model import SolverModel, Successors
@@ -675,9 +676,7 @@ class BoundSearch:
                 continue
             starts, ends = tree.ptr.raw[chunk], tree.ptr.raw[chunk + 1]
             lengths = ends - starts
-            entries = np.arange(int(lengths.sum())) - np.repeat(
-                np.cumsum(lengths) - lengths - starts, lengths
-            )
+            entries = ranges(starts, lengths)
             states, column = np.unique(tree.indices.raw[entries], return_inverse=True)
             beliefs = sp.csr_matrix(
                 (tree.values.raw[entries], column, np.concatenate([[0], np.cumsum(lengths)])),
